@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(envbake VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(OpenCL REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV's headers are not installed.
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_inc)
+  list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+endif()
+find_package(OpenEXR REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+
+# Kernel sources are embedded in the library, so envbake runs from any working directory.
+file(GLOB ENVBAKE_KERNELS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
+set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/generated/kernel_sources_embedded.cpp)
+add_custom_command(
+  OUTPUT ${EMBEDDED_KERNELS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_KERNELS_CPP} -DKERNEL_DIR=${CMAKE_SOURCE_DIR}/kernels
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  DEPENDS ${ENVBAKE_KERNELS} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  COMMENT "Embedding OpenCL kernels")
+
+file(GLOB ENVBAKE_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp ${CMAKE_SOURCE_DIR}/host/reference/*.cpp)
+list(REMOVE_ITEM ENVBAKE_LIB_SOURCES ${CMAKE_SOURCE_DIR}/host/main.cpp)
+add_library(envbake_lib STATIC ${ENVBAKE_LIB_SOURCES} ${EMBEDDED_KERNELS_CPP})
+target_include_directories(envbake_lib PUBLIC ${CMAKE_SOURCE_DIR}/host)
+target_compile_definitions(envbake_lib PUBLIC
+  CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
+  ENVBAKE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(envbake_lib PUBLIC OpenCL::OpenCL OpenImageIO::OpenImageIO OpenEXR::OpenEXR
+  yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads glm::glm)
+
+add_executable(envbake host/main.cpp)
+target_link_libraries(envbake PRIVATE envbake_lib CLI11::CLI11)
+
+option(ENVBAKE_TESTS "Build the tests" ON)
+if(ENVBAKE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+option(ENVBAKE_BENCH "Build the benchmarks" ON)
+if(ENVBAKE_BENCH)
+  add_subdirectory(bench)
+endif()

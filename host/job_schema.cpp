@@ -1,0 +1,358 @@
+#include "job_schema.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace envbake {
+
+namespace fs = std::filesystem;
+
+std::string SchemaError::str() const {
+  std::ostringstream s;
+  s << file;
+  if (line > 0) s << ":" << line << ":" << column;
+  s << ": ";
+  if (!key.empty()) s << key << ": ";
+  s << message;
+  return s.str();
+}
+
+static size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string closestKey(const std::string& key, const std::vector<std::string>& known) {
+  std::string best;
+  size_t bestD = std::max<size_t>(2, key.size() / 3) + 1;
+  for (auto& k : known) {
+    const size_t d = editDistance(key, k);
+    if (d < bestD) {
+      bestD = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+// Reads one job file, collecting errors as it goes.
+class Reader {
+ public:
+  Reader(std::string file, std::vector<SchemaError>& errors) : file_(std::move(file)), errors_(errors) {}
+
+  void error(const YAML::Node& at, const std::string& key, const std::string& msg) {
+    SchemaError e{file_, 0, 0, key, msg};
+    if (at.IsDefined() && at.Mark().line >= 0) {
+      e.line = at.Mark().line + 1;
+      e.column = at.Mark().column + 1;
+    }
+    errors_.push_back(e);
+  }
+
+  // Reports keys of map that are not in known; returns false when the node is not a map.
+  bool checkMap(const YAML::Node& map, const std::string& where, const std::vector<std::string>& known) {
+    if (!map.IsMap()) {
+      error(map, where, "expected a map of settings");
+      return false;
+    }
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      if (std::find(known.begin(), known.end(), k) == known.end()) {
+        std::string msg = "unknown key";
+        if (auto s = closestKey(k, known); !s.empty()) msg += " (did you mean '" + s + "'?)";
+        else if (known.empty()) msg += " (this version has no settings here)";
+        else {
+          msg += "; known keys:";
+          for (auto& kk : known) msg += " " + kk;
+        }
+        error(it->first, join(where, k), msg);
+      }
+    }
+    return true;
+  }
+
+  static std::string join(const std::string& where, const std::string& k) { return where.empty() ? k : where + "." + k; }
+
+  bool number(const YAML::Node& n, const std::string& key, double& out, double lo, double hi) {
+    double v;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
+      error(n, key, "expected a number, got " + describe(n));
+      return false;
+    }
+    if (v < lo || v > hi) {
+      std::ostringstream s;
+      s << v << " is out of range [" << lo << ", " << hi << "]";
+      error(n, key, s.str());
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
+  bool integer(const YAML::Node& n, const std::string& key, int& out, int lo, int hi) {
+    long long v;
+    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
+      error(n, key, "expected an integer, got " + describe(n));
+      return false;
+    }
+    if (v < lo || v > hi) {
+      error(n, key, std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      return false;
+    }
+    out = int(v);
+    return true;
+  }
+
+  bool string(const YAML::Node& n, const std::string& key, std::string& out) {
+    if (!n.IsScalar()) {
+      error(n, key, "expected a string, got " + describe(n));
+      return false;
+    }
+    out = n.Scalar();
+    return true;
+  }
+
+  bool choice(const YAML::Node& n, const std::string& key, std::string& out, const std::vector<std::string>& allowed) {
+    std::string v;
+    if (!string(n, key, v)) return false;
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      std::string msg = "'" + v + "' is not one of";
+      for (auto& a : allowed) msg += " " + a;
+      if (auto s = closestKey(v, allowed); !s.empty()) msg += " (did you mean '" + s + "'?)";
+      error(n, key, msg);
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
+  // A colour: one non-negative number (grey) or [r, g, b].
+  bool rgb(const YAML::Node& n, const std::string& key, Rgb& out) {
+    auto comp = [&](const YAML::Node& c, float& dst) {
+      double v;
+      if (!c.IsScalar() || !YAML::convert<double>::decode(c, v) || !std::isfinite(v) || v < 0 || v > 3.0e38) {
+        error(c, key, "expected a non-negative finite number, got " + describe(c));
+        return false;
+      }
+      dst = float(v);
+      return true;
+    };
+    if (n.IsScalar()) {
+      float v;
+      if (!comp(n, v)) return false;
+      out = {v, v, v};
+      return true;
+    }
+    if (n.IsSequence() && n.size() == 3) {
+      Rgb c;
+      for (int i = 0; i < 3; ++i)
+        if (!comp(n[i], c[i])) return false;
+      out = c;
+      return true;
+    }
+    error(n, key, "expected a number or [r, g, b], got " + describe(n));
+    return false;
+  }
+
+  // A product block: false skips it, true or a map of settings bakes it.
+  bool product(const YAML::Node& n, const std::string& key, bool& enabled, const std::vector<std::string>& known) {
+    bool b;
+    if (n.IsScalar() && YAML::convert<bool>::decode(n, b)) {
+      enabled = b;
+      return true;
+    }
+    if (n.IsMap()) {
+      enabled = true;
+      return checkMap(n, key, known);
+    }
+    if (n.IsNull()) {
+      enabled = true;
+      return true;
+    }
+    error(n, key, "expected false or a map of settings, got " + describe(n));
+    return false;
+  }
+
+  static std::string describe(const YAML::Node& n) {
+    if (n.IsNull()) return "nothing";
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a map";
+    return "'" + n.Scalar() + "'";
+  }
+
+ private:
+  std::string file_;
+  std::vector<SchemaError>& errors_;
+};
+
+const std::vector<std::string> kTopKeys{"output_dir", "device", "jobs"};
+const std::vector<std::string> kJobKeys{"name",     "input",      "rotation_deg", "cube_size", "specular",
+                                        "irradiance", "dfg",      "cdf",          "formats"};
+const std::vector<std::string> kFormatKeys{"format", "pixel", "compression", "layout"};
+const std::vector<std::string> kCompressions{"none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"};
+
+void readProcedural(Reader& r, const YAML::Node& n, const std::string& key, ProceduralSpec& p) {
+  if (!r.choice(n["procedural"], key + ".procedural", p.kind, {"sky", "constant", "point"})) return;
+  std::vector<std::string> known{"procedural", "width"};
+  if (p.kind == "sky")
+    known.insert(known.end(), {"zenith", "horizon", "ground", "sun_radiance", "sun_elevation_deg", "sun_azimuth_deg",
+                               "sun_diameter_deg"});
+  else if (p.kind == "constant") known.push_back("value");
+  else known.insert(known.end(), {"value", "background", "elevation_deg", "azimuth_deg"});
+  r.checkMap(n, key, known);
+  if (n["width"]) {
+    if (r.integer(n["width"], key + ".width", p.width, 4, 16384) && p.width % 2)
+      r.error(n["width"], key + ".width", "must be even (the map is width x width/2)");
+  }
+  auto colour = [&](const char* k, Rgb& c) {
+    if (n[k]) r.rgb(n[k], key + "." + k, c);
+  };
+  auto num = [&](const char* k, double& v, double lo, double hi) {
+    if (n[k]) r.number(n[k], key + "." + k, v, lo, hi);
+  };
+  colour("zenith", p.zenith);
+  colour("horizon", p.horizon);
+  colour("ground", p.ground);
+  colour("sun_radiance", p.sun_radiance);
+  colour("value", p.value);
+  colour("background", p.background);
+  num("sun_elevation_deg", p.sun_elevation_deg, -90, 90);
+  num("sun_azimuth_deg", p.sun_azimuth_deg, -360, 360);
+  num("sun_diameter_deg", p.sun_diameter_deg, 1e-4, 90);
+  num("elevation_deg", p.elevation_deg, -90, 90);
+  num("azimuth_deg", p.azimuth_deg, -360, 360);
+}
+
+void readFormats(Reader& r, const YAML::Node& n, const std::string& key, std::vector<OutputFormat>& out) {
+  if (!n.IsSequence()) {
+    r.error(n, key, "expected a list of formats such as [{format: exr, pixel: half}], got " + Reader::describe(n));
+    return;
+  }
+  out.clear();
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    const YAML::Node f = n[i];
+    OutputFormat of;
+    if (!r.checkMap(f, k, kFormatKeys)) continue;
+    if (!f["format"]) {
+      r.error(f, k + ".format", "missing (exr)");
+      continue;
+    }
+    std::string fmt;
+    if (!r.string(f["format"], k + ".format", fmt)) continue;
+    if (fmt != "exr") {
+      r.error(f["format"], k + ".format",
+              "'" + fmt + "' output is not implemented in this version (supported: exr)");
+      continue;
+    }
+    if (f["pixel"]) r.choice(f["pixel"], k + ".pixel", of.exr.pixel, {"half", "float"});
+    if (f["compression"]) r.choice(f["compression"], k + ".compression", of.exr.compression, kCompressions);
+    if (f["layout"]) r.choice(f["layout"], k + ".layout", of.layout, {"faces"});
+    out.push_back(of);
+  }
+}
+
+}  // namespace
+
+ParsedJobFile parseJobText(const std::string& text, const std::string& path) {
+  ParsedJobFile result;
+  result.file.path = path;
+  Reader r(path, result.errors);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    result.errors.push_back({path, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax: " + e.msg});
+    return result;
+  }
+  if (!root.IsMap()) {
+    r.error(root, "", "expected a map with a 'jobs' list at the top level");
+    return result;
+  }
+  r.checkMap(root, "", kTopKeys);
+  const fs::path base = fs::absolute(fs::path(path)).parent_path();
+  std::string outDir = "out";
+  if (root["output_dir"]) r.string(root["output_dir"], "output_dir", outDir);
+  result.file.output_dir = (base / outDir).lexically_normal().string();
+  if (root["device"]) r.string(root["device"], "device", result.file.device);
+
+  const YAML::Node jobs = root["jobs"];
+  if (!jobs) {
+    r.error(root, "jobs", "missing: a job file needs a 'jobs' list");
+    return result;
+  }
+  if (!jobs.IsSequence() || jobs.size() == 0) {
+    r.error(jobs, "jobs", "expected a non-empty list of jobs");
+    return result;
+  }
+  std::set<std::string> names;
+  const std::regex nameRe("[A-Za-z0-9_.-]+");
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    const YAML::Node jn = jobs[i];
+    const std::string k = "jobs[" + std::to_string(i) + "]";
+    if (!r.checkMap(jn, k, kJobKeys)) continue;
+    Job job;
+    job.line = jn.Mark().line + 1;
+    if (!jn["name"]) r.error(jn, k + ".name", "missing");
+    else if (r.string(jn["name"], k + ".name", job.name)) {
+      if (!std::regex_match(job.name, nameRe) || job.name == "." || job.name == "..")
+        r.error(jn["name"], k + ".name", "'" + job.name + "' must match [A-Za-z0-9_.-]+ and not be . or ..");
+      else if (!names.insert(job.name).second)
+        r.error(jn["name"], k + ".name", "duplicate job name '" + job.name + "'");
+    }
+    const YAML::Node in = jn["input"];
+    if (!in) r.error(jn, k + ".input", "missing: a map path or {procedural: sky}");
+    else if (in.IsMap()) {
+      job.input.is_procedural = true;
+      if (!in["procedural"]) r.error(in, k + ".input.procedural", "missing (sky, constant or point)");
+      else readProcedural(r, in, k + ".input", job.input.procedural);
+    } else if (r.string(in, k + ".input", job.input.path_written)) {
+      job.input.path = (base / job.input.path_written).lexically_normal().string();
+      std::error_code ec;
+      if (!fs::is_regular_file(job.input.path, ec)) r.error(in, k + ".input", "file not found: " + job.input.path);
+    }
+    if (jn["rotation_deg"]) r.number(jn["rotation_deg"], k + ".rotation_deg", job.rotation_deg, -3600, 3600);
+    if (jn["cube_size"] && r.integer(jn["cube_size"], k + ".cube_size", job.cube_size, 1, 4096) &&
+        (job.cube_size & (job.cube_size - 1)))
+      r.error(jn["cube_size"], k + ".cube_size", std::to_string(job.cube_size) + " is not a power of two");
+    if (jn["specular"]) r.product(jn["specular"], k + ".specular", job.specular, {});
+    if (jn["irradiance"]) r.product(jn["irradiance"], k + ".irradiance", job.irradiance, {});
+    if (jn["dfg"]) r.product(jn["dfg"], k + ".dfg", job.dfg, {});
+    if (jn["cdf"]) r.product(jn["cdf"], k + ".cdf", job.cdf, {});
+    job.formats = {OutputFormat{}};
+    if (jn["formats"]) readFormats(r, jn["formats"], k + ".formats", job.formats);
+    result.file.jobs.push_back(job);
+  }
+  return result;
+}
+
+ParsedJobFile parseJobFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    ParsedJobFile r;
+    r.file.path = path;
+    r.errors.push_back({path, 0, 0, "", "cannot open the job file"});
+    return r;
+  }
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parseJobText(ss.str(), path);
+}
+
+}  // namespace envbake

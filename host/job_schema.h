@@ -1,0 +1,77 @@
+// The job file (YAML), version 1: every key, its type, default and range, checked in one place.
+// configs/README.md documents the same keys; a key added here is added there.
+//
+//   output_dir: out            # relative to the job file
+//   device: auto               # auto | cpu | gpu | "<platform substring>:<index>"
+//   jobs:
+//     - name: demo             # unique, [A-Za-z0-9_.-]+
+//       input: maps/a.hdr      # path relative to the job file, or {procedural: sky|constant|point, ...}
+//       rotation_deg: 0
+//       cube_size: 256         # power of two, 1 ... 4096
+//       specular: {}           # product blocks: a map of settings, or false to skip
+//       irradiance: {}
+//       dfg: {}
+//       cdf: false             # skipped unless present
+//       formats: [{format: exr, pixel: half, compression: zip, layout: faces}]
+//
+// Every problem is collected (file, line, column, key, what is wrong) before any job runs.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "exr_writer.h"
+#include "procedural.h"
+
+namespace envbake {
+
+struct OutputFormat {
+  std::string format = "exr";  // exr
+  ExrSettings exr;
+  std::string layout = "faces";
+};
+
+struct InputSpec {
+  bool is_procedural = false;
+  std::string path;          // resolved against the job file's folder
+  std::string path_written;  // as written in the job file
+  ProceduralSpec procedural;
+};
+
+struct Job {
+  std::string name;
+  InputSpec input;
+  double rotation_deg = 0.0;
+  int cube_size = 256;
+  bool specular = true, irradiance = true, dfg = true, cdf = false;
+  std::vector<OutputFormat> formats;
+  int line = 0;
+};
+
+struct JobFile {
+  std::string path;
+  std::string output_dir;  // resolved
+  std::string device = "auto";
+  std::vector<Job> jobs;
+};
+
+struct SchemaError {
+  std::string file;
+  int line = 0, column = 0;  // 1-based; 0 when unknown
+  std::string key;           // dotted path, e.g. jobs[1].cube_size
+  std::string message;
+  std::string str() const;   // "file:line:column: key: message"
+};
+
+struct ParsedJobFile {
+  JobFile file;
+  std::vector<SchemaError> errors;
+  bool ok() const { return errors.empty(); }
+};
+
+ParsedJobFile parseJobFile(const std::string& path);
+ParsedJobFile parseJobText(const std::string& text, const std::string& path);
+
+// The known key closest to a misspelt one, or "" when none is close.
+std::string closestKey(const std::string& key, const std::vector<std::string>& known);
+
+}  // namespace envbake

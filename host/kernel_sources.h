@@ -1,0 +1,8 @@
+// The OpenCL C sources of kernels/, embedded at build time (cmake/embed_kernels.cmake), keyed by file name.
+#pragma once
+#include <map>
+#include <string>
+
+namespace envbake {
+const std::map<std::string, std::string>& embeddedKernelSources();
+}

@@ -1,0 +1,157 @@
+// envbake: bakes HDR environment maps into image-based-lighting assets. See README.md.
+//
+// Exit codes: 0 every job succeeded; 1 some job failed (the others still ran); 2 the job file or the command
+// line is invalid (nothing was baked).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <unistd.h>
+
+#include "bake.h"
+#include "job_schema.h"
+#include "map_loader.h"
+#include "map_stats.h"
+#include "opencl_runtime.h"
+
+using namespace envbake;
+
+namespace {
+
+constexpr int kExitOk = 0, kExitJobFailed = 1, kExitInvalid = 2;
+
+int cmdBake(const std::string& jobFile, const std::string& deviceOverride, const std::vector<std::string>& only,
+            bool quiet) {
+  ParsedJobFile parsed = parseJobFile(jobFile);
+  if (!parsed.ok()) {
+    for (auto& e : parsed.errors) std::cerr << "envbake: " << e.str() << "\n";
+    std::cerr << "envbake: " << parsed.errors.size() << " problem(s) in " << jobFile << "; nothing was baked\n";
+    return kExitInvalid;
+  }
+  std::vector<const Job*> jobs;
+  for (auto& j : parsed.file.jobs)
+    if (only.empty() || std::find(only.begin(), only.end(), j.name) != only.end()) jobs.push_back(&j);
+  for (auto& o : only) {
+    bool found = false;
+    for (auto& j : parsed.file.jobs) found |= j.name == o;
+    if (!found) {
+      std::cerr << "envbake: --only " << o << ": no job of that name in " << jobFile << "\n";
+      return kExitInvalid;
+    }
+  }
+  const std::string device = deviceOverride.empty() ? parsed.file.device : deviceOverride;
+  std::unique_ptr<ClRuntime> cl;
+  try {
+    cl = std::make_unique<ClRuntime>(device);
+  } catch (const std::exception& e) {
+    std::cerr << "envbake: device: " << e.what() << "\n";
+    return kExitJobFailed;
+  }
+  if (!quiet)
+    std::cerr << "envbake: device " << cl->info().name << " (" << cl->info().platform << ", " << cl->info().type
+              << ")\n";
+  int failed = 0;
+  std::vector<JobResult> results;
+  size_t index = 0;
+  for (const Job* j : jobs) {
+    ++index;
+    auto progress = [&](const std::string& name, const std::string& stage) {
+      if (!quiet) std::cerr << "envbake: [" << index << "/" << jobs.size() << "] " << name << ": " << stage << "\n";
+    };
+    JobResult r = bakeJob(*cl, parsed.file, *j, progress);
+    if (!r.ok) {
+      ++failed;
+      std::cerr << "envbake: job " << r.name << " failed: " << r.error << "\n";
+    } else if (!quiet) {
+      for (auto& w : r.warnings) std::cerr << "envbake: " << r.name << ": warning: " << w << "\n";
+    }
+    results.push_back(std::move(r));
+  }
+  std::cout << std::left << std::setw(24) << "job" << std::setw(8) << "status" << std::setw(10) << "seconds"
+            << "output\n";
+  for (auto& r : results)
+    std::cout << std::left << std::setw(24) << r.name << std::setw(8) << (r.ok ? "ok" : "FAILED") << std::setw(10)
+              << std::fixed << std::setprecision(2) << r.seconds << (r.ok ? r.output_dir + "/manifest.json" : r.error)
+              << "\n";
+  return failed ? kExitJobFailed : kExitOk;
+}
+
+int cmdInfo(const std::string& path) {
+  try {
+    LoadedMap m = loadMap(path);
+    const MapStats s = computeStats(m.image);
+    std::cout << std::setprecision(6);
+    std::cout << "file:                " << path << "\n"
+              << "format:              " << m.file_format << ", " << m.channels << " channel(s)\n"
+              << "resolution:          " << m.image.width << "x" << m.image.height << "\n"
+              << "layout guess:        " << m.layout_guess << (m.envmap.empty() ? "" : " (envmap " + m.envmap + ")")
+              << "\n"
+              << "min luminance:       " << s.min_luminance << "\n"
+              << "max luminance:       " << s.max_luminance << "\n"
+              << "mean luminance:      " << s.mean_luminance << " (solid-angle weighted)\n"
+              << "max/mean:            " << s.max_over_mean << "\n"
+              << "dynamic range:       " << s.dynamic_range_log10 << " (log10 max / min nonzero)\n"
+              << "non-finite texels:   " << m.counts.nonfinite() << " (NaN " << m.counts.nan_texels << ", +Inf "
+              << m.counts.posinf_texels << ", -Inf " << m.counts.neginf_texels << ")\n"
+              << "negative texels:     " << m.counts.negative_texels << "\n";
+    for (auto& w : m.warnings) std::cerr << "envbake: warning: " << w << "\n";
+    return kExitOk;
+  } catch (const std::exception& e) {
+    std::cerr << "envbake: " << e.what() << "\n";
+    return kExitJobFailed;
+  }
+}
+
+int cmdDevices() {
+  try {
+    auto devs = listDevices();
+    if (devs.empty()) {
+      std::cout << "no OpenCL devices (is pocl-opencl-icd installed?)\n";
+      return kExitJobFailed;
+    }
+    for (auto& d : devs)
+      std::cout << d.platform << ":" << d.device_index << "  " << d.name << "\n"
+                << "    type " << d.type << ", " << d.version << ", " << d.compute_units << " compute units, "
+                << d.global_mem_bytes / (1024 * 1024) << " MiB global memory, max allocation "
+                << d.max_alloc_bytes / (1024 * 1024) << " MiB\n";
+    return kExitOk;
+  } catch (const std::exception& e) {
+    std::cerr << "envbake: " << e.what() << "\n";
+    return kExitJobFailed;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"envbake " ENVBAKE_VERSION ": bakes HDR environment maps into image-based-lighting assets on OpenCL.\n"
+               "Exit codes: 0 all jobs succeeded, 1 some job failed (others still ran), 2 invalid job file or "
+               "command line."};
+  app.set_version_flag("--version", "envbake " ENVBAKE_VERSION);
+  app.require_subcommand(1);
+
+  std::string jobFile, device, mapPath;
+  std::vector<std::string> only;
+  bool quiet = false;
+  auto* bake = app.add_subcommand("bake", "Bake every job of a YAML job file");
+  bake->add_option("JOBFILE", jobFile, "the job file (see configs/README.md)")->required();
+  bake->add_option("--device", device, "auto | cpu | gpu | \"<platform substring>:<index>\" (overrides the file)");
+  bake->add_option("--only", only, "bake only the named job (repeatable)");
+  bake->add_flag("-q,--quiet", quiet, "print only errors and the summary table");
+
+  auto* info = app.add_subcommand("info", "Print a map's resolution, layout guess and luminance statistics");
+  info->add_option("MAP", mapPath, "an environment map (.hdr, .exr, ...)")->required();
+
+  app.add_subcommand("devices", "List OpenCL platforms and devices");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitInvalid;
+  }
+  if (*bake) return cmdBake(jobFile, device, only, quiet);
+  if (*info) return cmdInfo(mapPath);
+  return cmdDevices();
+}

@@ -1,0 +1,65 @@
+// OpenCL platform and device selection, program building and error reporting.
+//
+// Device specs: "auto" (a GPU if there is one, else a CPU, else any device), "cpu", "gpu", or
+// "<platform substring>:<index>" (case-insensitive substring of the platform name, device index in it).
+#pragma once
+#include <CL/opencl.hpp>
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace envbake {
+
+// An OpenCL failure: names the call that failed and the error code's name.
+struct ClError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* clErrorName(cl_int code);
+// Rethrows a cl::Error as ClError "<call> failed: <name> (<code>)"; other exceptions pass through.
+[[noreturn]] void rethrowCl(const cl::Error& e);
+
+struct DeviceInfo {
+  std::string platform, name, type, version;
+  cl_uint compute_units = 0;
+  cl_ulong global_mem_bytes = 0, max_alloc_bytes = 0;
+  int platform_index = 0, device_index = 0;
+};
+
+std::vector<DeviceInfo> listDevices();
+
+class ClRuntime {
+ public:
+  // Throws ClError when no device matches the spec (the message lists what there is).
+  explicit ClRuntime(const std::string& deviceSpec);
+
+  const DeviceInfo& info() const { return info_; }
+  cl::Context& context() { return context_; }
+  cl::CommandQueue& queue() { return queue_; }
+  const cl::Device& device() const { return device_; }
+
+  // Builds kernels/conventions.cl followed by kernels/<file> (cached per file). A build failure throws
+  // ClError carrying the kernel file name and the full build log.
+  cl::Program& program(const std::string& file);
+
+ private:
+  DeviceInfo info_;
+  cl::Device device_;
+  cl::Context context_;
+  cl::CommandQueue queue_;
+  std::map<std::string, cl::Program> programs_;
+};
+
+// Runs fn, converting cl::Error to ClError with the call name.
+template <class F>
+auto clCall(F&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const cl::Error& e) {
+    rethrowCl(e);
+  }
+}
+
+}  // namespace envbake

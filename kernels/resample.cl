@@ -1,0 +1,141 @@
+// Level 0: the equirect source integrated over each cube texel's footprint (a box filter on the sphere).
+//
+// The source is piecewise constant over its texels, so a cube texel's value is
+//   value(c) = sum_s L_s * area(s inside c) / sum_s area(s inside c)
+// over the source texels s. The denominator is the cube texel's solid angle found the same way, so a constant
+// map stays exactly constant; the pieces of one source texel over all cube texels add up to its own exact solid
+// angle, so energy is kept and a sun smaller than a texel is neither lost nor duplicated.
+//
+// area(s inside c) is measured in the gnomonic plane of c's face, where c is the axis-aligned rectangle
+// [a0, a1] x [b0, b1] and solid angle has density (1 + a^2 + b^2)^(-3/2). A source texel projects to a quad whose
+// meridian sides are exactly straight there (great circles) and whose parallel sides are short arcs, taken as
+// chords. Clipping the quad by the rectangle is exact; each piece's density is taken at its centroid. The piece's
+// share of the quad, times the texel's exact solid angle dphi * (cos theta0 - cos theta1), is its area.
+// Neighbouring cube texels clip along the same lines, so a texel is split without gap or overlap.
+//
+// When the source is coarse next to the cube (upsampling), the host refines the source grid by `refine` per side
+// (each source texel read as refine^2 cells), so the chords stay short. Only cells inside a cap around the cube
+// texel are visited (the cap holds the texel's four corners and so the whole texel, which is geodesically
+// convex). Cell edges come from tables built on the host: no transcendental function in the inner loop.
+
+inline float2 project(float3 d, float3 o, float3 u, float3 v) {
+  float t = dot(d, o);
+  return (float2)(dot(d, u), dot(d, v)) / t;
+}
+
+// Clips the convex polygon p (count vertices) to x >= lo (axis 0) / x <= hi etc.; sign = +1 keeps coord >= edge,
+// -1 keeps coord <= edge. Returns the new count.
+inline int clip_axis(float2* p, int count, int axis, float edge, float sign) {
+  float2 out[10];
+  int k = 0;
+  for (int i = 0; i < count; ++i) {
+    float2 a = p[i], b = p[(i + 1) % count];
+    float da = sign * ((axis == 0 ? a.x : a.y) - edge), db = sign * ((axis == 0 ? b.x : b.y) - edge);
+    if (da >= 0.0f) out[k++] = a;
+    if ((da >= 0.0f) != (db >= 0.0f)) out[k++] = a + (b - a) * (da / (da - db));
+  }
+  for (int i = 0; i < k; ++i) p[i] = out[i];
+  return k;
+}
+
+// Solid-angle-weighted area of a polygon in the face plane: its area times the density at its centroid.
+inline float weighted_area(const float2* p, int count) {
+  float a = 0.0f, cx = 0.0f, cy = 0.0f;
+  for (int i = 0; i < count; ++i) {
+    float2 q = p[i], r = p[(i + 1) % count];
+    float c = q.x * r.y - r.x * q.y;
+    a += c;
+    cx += (q.x + r.x) * c;
+    cy += (q.y + r.y) * c;
+  }
+  if (fabs(a) < 1e-30f) return 0.0f;
+  cx /= 3.0f * a;
+  cy /= 3.0f * a;
+  float r2 = 1.0f + cx * cx + cy * cy;
+  return 0.5f * fabs(a) * rsqrt(r2) / r2;
+}
+
+kernel void resample_footprint(global const float4* src, int w, int h, int refine, global const float* col_cos,
+                               global const float* col_sin, global const float* row_cos, global const float* row_sin,
+                               float yaw_cos, float yaw_sin, int n, global float4* dst) {
+  int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
+  if (i >= n || j >= n) return;
+  const float a0 = 2.0f * i / n - 1.0f, a1 = 2.0f * (i + 1) / n - 1.0f;
+  const float b0 = 2.0f * j / n - 1.0f, b1 = 2.0f * (j + 1) / n - 1.0f;
+  // The face basis d = o + a u + b v, turned into the source's frame (the texel sees the source at R^-1 d).
+  float3 o = cube_direction(face, 0.0f, 0.0f);
+  float3 u = cube_direction(face, 1.0f, 0.0f) - o, v = cube_direction(face, 0.0f, 1.0f) - o;
+#define UNYAW(q) (float3)(yaw_cos * (q).x - yaw_sin * (q).z, (q).y, yaw_sin * (q).x + yaw_cos * (q).z)
+  o = UNYAW(o);
+  u = UNYAW(u);
+  v = UNYAW(v);
+  // The cap around the texel.
+  const float3 dc = normalize(o + 0.5f * (a0 + a1) * u + 0.5f * (b0 + b1) * v);
+  float cos_rho = 1.0f;
+  float2 corner_ab[4] = {(float2)(a0, b0), (float2)(a1, b0), (float2)(a0, b1), (float2)(a1, b1)};
+  for (int k = 0; k < 4; ++k) cos_rho = min(cos_rho, dot(normalize(o + corner_ab[k].x * u + corner_ab[k].y * v), dc));
+  const int gw = w * refine, gh = h * refine;
+  const float rho = acos(clamp(cos_rho, -1.0f, 1.0f)) * 1.001f + 1e-5f + PI_F / gh;
+  const float theta_c = acos(clamp(dc.y, -1.0f, 1.0f)), phi_c = atan2(dc.z, dc.x);
+  const int jlo = clamp((int)floor((theta_c - rho) / PI_F * gh), 0, gh - 1);
+  const int jhi = clamp((int)floor((theta_c + rho) / PI_F * gh), 0, gh - 1);
+  int klo = 0, khi = gw - 1;
+  const float st = sin(theta_c), sr = sin(rho);
+  if (theta_c - rho > 0.0f && theta_c + rho < PI_F && sr < st) {
+    const float dphi = asin(sr / st) + 2.0f * PI_F / gw;
+    klo = (int)floor((phi_c - dphi + PI_F) / (2.0f * PI_F) * gw);
+    khi = (int)floor((phi_c + dphi + PI_F) / (2.0f * PI_F) * gw);
+    if (khi - klo >= gw) {
+      klo = 0;
+      khi = gw - 1;
+    }
+  }
+  const float dphi_cell = 2.0f * PI_F / gw;
+  float4 e = (float4)(0.0f), e_comp = (float4)(0.0f);
+  float area = 0.0f, area_comp = 0.0f;
+  for (int cj = jlo; cj <= jhi; ++cj) {
+    const float z0 = row_cos[cj], z1 = row_cos[cj + 1], s0 = row_sin[cj], s1 = row_sin[cj + 1];
+    const float omega = dphi_cell * (z0 - z1);
+    for (int k = klo; k <= khi; ++k) {
+      const int ci = ((k % gw) + gw) % gw;
+      const float cp0 = col_cos[ci], sp0 = col_sin[ci], cp1 = col_cos[ci + 1], sp1 = col_sin[ci + 1];
+      const float3 d[4] = {(float3)(s0 * cp0, z0, s0 * sp0), (float3)(s0 * cp1, z0, s0 * sp1),
+                           (float3)(s1 * cp1, z1, s1 * sp1), (float3)(s1 * cp0, z1, s1 * sp0)};
+      float2 poly[10];
+      bool behind = false;
+      float2 lo = (float2)(INFINITY), hi = (float2)(-INFINITY);
+      for (int q = 0; q < 4; ++q) {
+        if (dot(d[q], o) <= 1e-3f) behind = true;
+        poly[q] = project(d[q], o, u, v);
+        lo = fmin(lo, poly[q]);
+        hi = fmax(hi, poly[q]);
+      }
+      if (behind) continue;  // a cell leaving the face's hemisphere lies on another face
+      if (hi.x <= a0 || lo.x >= a1 || hi.y <= b0 || lo.y >= b1) continue;
+      float frac = 1.0f;
+      if (lo.x < a0 || hi.x > a1 || lo.y < b0 || hi.y > b1) {
+        const float full = weighted_area(poly, 4);
+        int count = 4;
+        count = clip_axis(poly, count, 0, a0, 1.0f);
+        count = clip_axis(poly, count, 0, a1, -1.0f);
+        count = clip_axis(poly, count, 1, b0, 1.0f);
+        count = clip_axis(poly, count, 1, b1, -1.0f);
+        frac = (count >= 3 && full > 0.0f) ? weighted_area(poly, count) / full : 0.0f;
+        if (frac <= 0.0f) continue;
+      }
+      const float a = frac * omega;
+      // Compensated sums: a cube texel may cover hundreds of thousands of cells at small face sizes.
+      const float4 term = src[(cj / refine) * w + ci / refine] * a - e_comp;
+      const float4 t = e + term;
+      e_comp = (t - e) - term;
+      e = t;
+      const float at = a - area_comp;
+      const float tt = area + at;
+      area_comp = (tt - area) - at;
+      area = tt;
+    }
+  }
+  float4 val = area > 0.0f ? e / area : (float4)(0.0f);
+  val.w = area;  // the texel's solid angle as measured here (read by the tests)
+  dst[(face * n + j) * n + i] = val;
+}

@@ -1,0 +1,11 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB ENVBAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cpp)
+add_executable(envbake_tests ${ENVBAKE_TEST_SOURCES})
+target_link_libraries(envbake_tests PRIVATE envbake_lib GTest::gtest_main)
+target_compile_definitions(envbake_tests PRIVATE
+  ENVBAKE_EXE="$<TARGET_FILE:envbake>"
+  ENVBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ENVBAKE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+add_dependencies(envbake_tests envbake)
+gtest_discover_tests(envbake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -1,0 +1,145 @@
+// Level 0 on the device (kernels/resample.cl) against the brute-force CPU reference (host/reference/resample.cpp).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "conventions.h"
+#include "map_loader.h"
+#include "map_stats.h"
+#include "procedural.h"
+#include "reference/resample.h"
+#include "resample.h"
+#include "test_support.h"
+
+using namespace envbake;
+using namespace envbake::test;
+
+namespace {
+
+struct Measured {
+  ErrorStats err;
+  double energy_ratio_device;     // device cube energy / source energy
+  double energy_ratio_reference;  // reference cube energy / source energy
+  double max_area_error;          // reference's own splitting: max |area credited / omega - 1|
+};
+
+Measured measure(const EquirectImage& img, int n, const char* label) {
+  const MapStats st = computeStats(img);
+  ResampleInfo info;
+  const CubeMap dev = resampleToCube(runtime(), img, n, &info);
+  const reference::ReferenceCube ref = reference::resampleEquirectToCube(img, n, 6);
+  Measured m;
+  m.err = compareLuminance(dev.rgb, ref.rgb, 0.01);
+  m.energy_ratio_device = cubeEnergy(dev) / st.energy;
+  double e = 0, areaErr = 0;
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const size_t t = (size_t(f) * n + j) * n + i;
+        const double omega = cubeTexelSolidAngle(i, j, n);
+        e += luminance(ref.rgb[3 * t], ref.rgb[3 * t + 1], ref.rgb[3 * t + 2]) * omega;
+        areaErr = std::max(areaErr, std::fabs(ref.area[t] / omega - 1.0));
+      }
+  m.energy_ratio_reference = e / st.energy;
+  m.max_area_error = areaErr;
+  std::printf("[ measured ] %s %dx%d -> %d: relRMSE %.3g, max rel err %.3g, energy dev %+.2e ref %+.2e, "
+              "ref area err %.2e, device area err %.2e, refine %d, kernel %.0f ms\n",
+              label, img.width, img.height, n, m.err.rel_rmse, m.err.max_rel_error, m.energy_ratio_device - 1,
+              m.energy_ratio_reference - 1, m.max_area_error, info.max_solid_angle_error, info.refine, info.kernel_ms);
+  {
+    const size_t t = m.err.worst_texel;
+    std::printf("   worst texel %zu (face %zu, %zu, %zu): dev Y %.6g ref Y %.6g mean %.6g\n", t, t / (n * n),
+                t % n, (t / n) % n, luminance(dev.rgb[3 * t], dev.rgb[3 * t + 1], dev.rgb[3 * t + 2]),
+                luminance(ref.rgb[3 * t], ref.rgb[3 * t + 1], ref.rgb[3 * t + 2]), st.mean_luminance);
+  }
+  return m;
+}
+
+ProceduralSpec sunSky(double diameterDeg, float radiance) {
+  ProceduralSpec s;
+  s.kind = "sky";
+  s.width = 256;
+  s.sun_diameter_deg = diameterDeg;
+  s.sun_radiance = {radiance, radiance, radiance};
+  s.sun_elevation_deg = 41;
+  s.sun_azimuth_deg = 23;
+  return s;
+}
+
+}  // namespace
+
+TEST(Resample, RealMapDownsizedMatchesReference) {
+  LoadedMap m = loadMap(sharedMap("pedestrian_overpass_1k.hdr"));
+  const EquirectImage small = downsize(m.image, 8);  // 128 x 64, sun kept
+  const Measured r = measure(small, 32, "pedestrian_overpass/8");
+  EXPECT_LT(r.max_area_error, 5e-3);  // the reference itself (depth 6; bright texels deeper)
+  EXPECT_LT(r.err.rel_rmse, 0.01);
+  EXPECT_LT(r.err.max_rel_error, 0.01);
+  EXPECT_NEAR(r.energy_ratio_device, 1.0, 1e-4);
+  EXPECT_NEAR(r.energy_ratio_reference, 1.0, 1e-9);
+}
+
+TEST(Resample, RealMapInteriorMatchesReference) {
+  LoadedMap m = loadMap(sharedMap("st_fagans_interior_1k.hdr"));
+  const Measured r = measure(downsize(m.image, 8), 16, "st_fagans_interior/8");
+  EXPECT_LT(r.err.rel_rmse, 0.005);
+  EXPECT_LT(r.err.max_rel_error, 0.01);
+  EXPECT_NEAR(r.energy_ratio_device, 1.0, 1e-3);
+}
+
+TEST(Resample, ProceduralSunMatchesReference) {
+  EquirectImage img = generateProcedural(runtime(), sunSky(2.0, 1e5f));
+  const Measured r = measure(img, 32, "sky sun 2deg 1e5");
+  EXPECT_LT(r.err.rel_rmse, 0.01);
+  EXPECT_LT(r.err.max_rel_error, 0.02);
+  EXPECT_NEAR(r.energy_ratio_device, 1.0, 1e-3);
+}
+
+TEST(Resample, SunSmallerThanATexelIsNeitherLostNorDuplicated) {
+  // A 0.1 degree sun in a 256 x 128 map (texel 1.4 degrees) resampled to 8 and to 128 per face.
+  EquirectImage img = generateProcedural(runtime(), sunSky(0.1, 1e6f));
+  for (int n : {8, 64}) {
+    const Measured r = measure(img, n, "sky sun 0.1deg 1e6");
+    EXPECT_NEAR(r.energy_ratio_device, 1.0, 1e-3) << n;
+    EXPECT_LT(r.err.rel_rmse, 0.01) << n;
+  }
+}
+
+TEST(Resample, RotationMatchesReference) {
+  LoadedMap m = loadMap(sharedMap("venice_sunset_1k.hdr"));
+  EquirectImage small = downsize(m.image, 8);
+  small.yaw_deg = 37.0;
+  const Measured r = measure(small, 16, "venice_sunset/8 yaw 37");
+  EXPECT_LT(r.err.rel_rmse, 0.01);
+  EXPECT_NEAR(r.energy_ratio_device, 1.0, 1e-3);
+}
+
+TEST(Resample, FurnaceIsExact) {
+  ProceduralSpec s;
+  s.kind = "constant";
+  s.width = 64;
+  s.value = {1.5f, 0.25f, 3.0f};
+  const EquirectImage img = generateProcedural(runtime(), s);
+  for (int n : {1, 2, 7, 16, 256}) {
+    const CubeMap cube = resampleToCube(runtime(), img, n);
+    double worst = 0;
+    for (size_t t = 0; t < cube.rgb.size(); t += 3)
+      for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::fabs(cube.rgb[t + ch] / s.value[ch] - 1.0));
+    EXPECT_LT(worst, 1e-5) << "face size " << n;
+  }
+}
+
+TEST(Resample, EnergyKeptOnEveryRealEquirectMap) {
+  for (const char* name : {"pedestrian_overpass_1k.hdr", "potsdamer_platz_1k.hdr", "st_fagans_interior_1k.hdr",
+                           "dikhololo_night_1k.hdr", "venice_sunset_1k.hdr", "blender_world_forest.exr",
+                           "KernerEnvLatLong.exr"}) {
+    LoadedMap m = loadMap(sharedMap(name));
+    const MapStats st = computeStats(m.image);
+    for (int n : {64, 256}) {
+      const CubeMap cube = resampleToCube(runtime(), m.image, n);
+      const double ratio = cubeEnergy(cube) / st.energy;
+      std::printf("[ measured ] %s -> %d: energy %+.2e\n", name, n, ratio - 1);
+      EXPECT_NEAR(ratio, 1.0, 1e-3) << name << " at " << n;
+    }
+  }
+}

@@ -1,0 +1,29 @@
+// Small helpers shared by the tests: one OpenCL runtime, test maps, and error measures (CONVENTIONS.md).
+#pragma once
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "cube_map.h"
+#include "equirect_image.h"
+#include "opencl_runtime.h"
+
+namespace envbake::test {
+
+ClRuntime& runtime();  // "auto", built once per test binary
+
+std::string sharedMap(const std::string& name);  // ../shared/hdri/<name>
+
+// Box-downsizes an equirect by an integer factor (plain texel average: a test input, not a product).
+EquirectImage downsize(const EquirectImage& img, int factor);
+
+struct ErrorStats {
+  double rel_rmse = 0;       // sqrt(mean((Y - Yref)^2)) / mean(Yref)
+  double max_rel_error = 0;  // max |Y - Yref| / max(Yref, floor)
+  size_t worst_texel = 0;
+};
+// Luminance errors of a cube against reference values (rgb doubles, same layout). max_rel_error divides by
+// max(Yref, relFloor * mean(Yref)), so that near-black texels do not dominate.
+ErrorStats compareLuminance(const std::vector<float>& rgb, const std::vector<double>& ref, double relFloor = 0.0);
+
+}  // namespace envbake::test
