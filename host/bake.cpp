@@ -1,6 +1,8 @@
 #include "bake.h"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -33,7 +35,17 @@ struct Stopwatch {
   }
 };
 
-json rgbJson(const Rgb& c) { return json::array({c[0], c[1], c[2]}); }
+// Floats as the shortest decimal that reads back to the same float (0.45f is 0.45, not 0.449999988).
+double shortest(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  for (int digits = 1; digits <= 9; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtof(buf, nullptr) == v) break;
+  }
+  return std::strtod(buf, nullptr);
+}
+json rgbJson(const Rgb& c) { return json::array({shortest(c[0]), shortest(c[1]), shortest(c[2])}); }
 
 json proceduralJson(const ProceduralSpec& p) {
   json j{{"procedural", p.kind}, {"width", p.width}};
@@ -176,6 +188,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
       if (enabled)
         res.warnings.push_back(std::string(name) + " is not implemented in this version of envbake; nothing written");
 
+    timings["total"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     // 4. The manifest, last.
     stage("manifest");
     const auto& di = cl.info();

@@ -69,7 +69,7 @@ int cmdBake(const std::string& jobFile, const std::string& deviceOverride, const
     results.push_back(std::move(r));
   }
   std::cout << std::left << std::setw(24) << "job" << std::setw(8) << "status" << std::setw(10) << "seconds"
-            << "output\n";
+            << "manifest (lists every file) or error\n";
   for (auto& r : results)
     std::cout << std::left << std::setw(24) << r.name << std::setw(8) << (r.ok ? "ok" : "FAILED") << std::setw(10)
               << std::fixed << std::setprecision(2) << r.seconds << (r.ok ? r.output_dir + "/manifest.json" : r.error)

@@ -138,12 +138,18 @@ ClRuntime::ClRuntime(const std::string& spec) {
 cl::Program& ClRuntime::program(const std::string& file) {
   if (auto it = programs_.find(file); it != programs_.end()) return it->second;
   const auto& sources = embeddedKernelSources();
-  auto conv = sources.find("conventions.cl");
   auto src = sources.find(file);
-  if (src == sources.end() || conv == sources.end()) throw ClError("kernel file kernels/" + file + " is not embedded");
+  if (src == sources.end()) throw ClError("kernel file kernels/" + file + " is not embedded");
+  return programs_.emplace(file, buildProgram(file, src->second)).first->second;
+}
+
+cl::Program ClRuntime::buildProgram(const std::string& file, const std::string& source) {
+  const auto& sources = embeddedKernelSources();
+  auto conv = sources.find("conventions.cl");
+  if (conv == sources.end()) throw ClError("kernel file kernels/conventions.cl is not embedded");
   // #line directives make build-log line numbers refer to the right file.
   const std::string text = "#line 1 \"kernels/conventions.cl\"\n" + conv->second + "\n#line 1 \"kernels/" + file +
-                           "\"\n" + src->second;
+                           "\"\n" + source;
   cl::Program program;
   try {
     program = cl::Program(context_, text);
@@ -156,7 +162,7 @@ cl::Program& ClRuntime::program(const std::string& file) {
     }
     throw ClError("building kernels/" + file + " failed: " + clErrorName(e.err()) + "\n" + log);
   }
-  return programs_.emplace(file, std::move(program)).first->second;
+  return program;
 }
 
 }  // namespace envbake

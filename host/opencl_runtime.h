@@ -43,6 +43,8 @@ class ClRuntime {
   // Builds kernels/conventions.cl followed by kernels/<file> (cached per file). A build failure throws
   // ClError carrying the kernel file name and the full build log.
   cl::Program& program(const std::string& file);
+  // Builds kernels/conventions.cl followed by source, reporting failures as from kernels/<file>.
+  cl::Program buildProgram(const std::string& file, const std::string& source);
 
  private:
   DeviceInfo info_;

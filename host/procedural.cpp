@@ -1,5 +1,6 @@
 #include "procedural.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "conventions.h"
@@ -7,7 +8,9 @@
 namespace envbake {
 
 namespace {
-constexpr int kSunSuperSamples = 16;  // per side, for texels the sun disk partly covers
+// Supersamples per texel side for texels the sun disk partly covers: enough that the disk's diameter spans
+// about kSunSamplesAcross of them (coverage error ~1/kSunSamplesAcross of the rim), within [16, 256].
+constexpr double kSunSamplesAcross = 64.0;
 cl_float4 f4(const Rgb& c) { return {{c[0], c[1], c[2], 0.0f}}; }
 }  // namespace
 
@@ -39,8 +42,10 @@ EquirectImage generateProcedural(ClRuntime& cl, const ProceduralSpec& s) {
       const double diskOmega = 2.0 * kPi * (1.0 - std::cos(radius));
       const int sunTexel = texelOf(sd, w, h);
       const double texelOmega = equirectRowSolidAngle(sunTexel / w, w, h);
-      // A disk smaller than a few supersamples would be missed by them: put it in one texel, energy kept.
-      const bool tiny = diskOmega < 4.0 * texelOmega / (kSunSuperSamples * kSunSuperSamples);
+      // A disk under a quarter of a texel across goes whole into the texel holding its centre (energy exact);
+      // a larger one is supersampled with about kSunSamplesAcross samples across its diameter.
+      const bool tiny = 2.0 * radius < 0.25 * (kPi / h);
+      const int super = std::clamp(int(std::ceil(kSunSamplesAcross * (kPi / h) / (2.0 * radius))), 16, 256);
       k = cl::Kernel(prog, "procedural_sky");
       k.setArg(0, out);
       k.setArg(1, cl_int(w));
@@ -51,7 +56,7 @@ EquirectImage generateProcedural(ClRuntime& cl, const ProceduralSpec& s) {
       k.setArg(6, f4(s.sun_radiance));
       k.setArg(7, cl_float4{{float(sd.x), float(sd.y), float(sd.z), 0.0f}});
       k.setArg(8, cl_float(radius));
-      k.setArg(9, cl_int(kSunSuperSamples));
+      k.setArg(9, cl_int(super));
       k.setArg(10, cl_int(tiny ? sunTexel : -1));
       k.setArg(11, cl_float(tiny ? std::min(1.0, diskOmega / texelOmega) : 0.0));
     } else {

@@ -3,9 +3,9 @@
 // sky: a gradient from the horizon colour (y = 0) to the zenith colour (y = 1), mixed by sqrt(y); a constant
 // ground colour below the horizon; and a sun disk of angular radius sun_radius around sun_dir that replaces the
 // sky. Texels the disk partly covers get the covered fraction of their area, measured with super x super samples
-// placed uniformly in (phi, cos theta), where equal steps are equal solid angles. A sun too small for that
-// (point_texel >= 0) is put into the one texel holding its centre with coverage point_coverage = disk solid
-// angle / texel solid angle, so its energy is kept whatever its size.
+// placed uniformly in (phi, cos theta), where equal steps are equal solid angles. A sun under a quarter of a
+// texel across (point_texel >= 0) is put into the one texel holding its centre with coverage
+// point_coverage = disk solid angle / texel solid angle, so its energy is kept whatever its size.
 
 kernel void procedural_sky(global float4* out, int w, int h, float4 zenith, float4 horizon, float4 ground,
                            float4 sun, float4 sun_dir, float sun_radius, int super, int point_texel,
@@ -26,7 +26,10 @@ kernel void procedural_sky(global float4* out, int w, int h, float4 zenith, floa
     if (cosd >= cos(min(sun_radius + texel_radius, PI_F))) {
       float z0 = cos(PI_F * j / h), z1 = cos(PI_F * (j + 1) / h);
       float phi0 = 2.0f * PI_F * i / w - PI_F, dphi = 2.0f * PI_F / w;
-      float cos_r = cos(sun_radius);
+      // Inside the disk: chord |q - sun_dir| <= 2 sin(r / 2). (Comparing dot(q, sun_dir) with cos r fails in
+      // float for small suns, where cos r is within an ulp of 1.)
+      float half_chord = sin(0.5f * sun_radius);
+      float chord2 = 4.0f * half_chord * half_chord;
       int inside = 0;
       for (int sj = 0; sj < super; ++sj) {
         float z = z0 + (sj + 0.5f) * (z1 - z0) / super;
@@ -34,7 +37,8 @@ kernel void procedural_sky(global float4* out, int w, int h, float4 zenith, floa
         for (int si = 0; si < super; ++si) {
           float p = phi0 + (si + 0.5f) * dphi / super;
           float3 q = (float3)(s * cos(p), z, s * sin(p));
-          inside += dot(q, sun_dir.xyz) >= cos_r;
+          float3 dq = q - sun_dir.xyz;
+          inside += dot(dq, dq) <= chord2;
         }
       }
       coverage = (float)inside / (float)(super * super);

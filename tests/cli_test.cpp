@@ -1,0 +1,185 @@
+// The envbake executable end to end: exit codes, messages, a failing job in a batch, the half clamp.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CommandResult {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult envbake(const std::string& args) {
+  const std::string cmd = std::string(ENVBAKE_EXE) + " " + args + " 2>&1";
+  CommandResult r{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("envbake_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+json manifest(const fs::path& p) {
+  std::ifstream f(p);
+  return json::parse(f);
+}
+
+}  // namespace
+
+TEST(Cli, VersionAndHelp) {
+  CommandResult v = envbake("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.output.find("envbake " ENVBAKE_VERSION), std::string::npos);
+  for (const char* cmd : {"--help", "bake --help", "info --help", "devices --help"}) {
+    CommandResult h = envbake(cmd);
+    EXPECT_EQ(h.code, 0) << cmd;
+    EXPECT_NE(h.output.find("Usage"), std::string::npos) << cmd << ": " << h.output;
+  }
+  EXPECT_EQ(envbake("").code, 2);
+  EXPECT_EQ(envbake("bake").code, 2);
+  EXPECT_EQ(envbake("frobnicate").code, 2);
+}
+
+TEST(Cli, InvalidJobFileExitsTwoNamingTheKey) {
+  const fs::path d = scratch("invalid");
+  write(d / "job.yaml", "jobs:\n  - name: a\n    input: {procedural: sky}\n    cube_sise: 64\n");
+  CommandResult r = envbake("bake " + (d / "job.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("job.yaml:4:5: jobs[0].cube_sise: unknown key (did you mean 'cube_size'?)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  // Wrong type, missing input file.
+  write(d / "job2.yaml", "jobs:\n  - name: a\n    input: missing.hdr\n    rotation_deg: [1]\n");
+  r = envbake("bake " + (d / "job2.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("jobs[0].input: file not found: " + (d / "missing.hdr").string()), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("jobs[0].rotation_deg: expected a number"), std::string::npos) << r.output;
+}
+
+TEST(Cli, AFailingJobDoesNotStopTheBatch) {
+  const fs::path d = scratch("batch");
+  write(d / "broken.hdr", "#?RADIANCE\nthis is not an image\n");
+  write(d / "job.yaml",
+        "output_dir: baked\njobs:\n"
+        "  - name: first\n    input: broken.hdr\n    cube_size: 8\n"
+        "  - name: second\n    input: {procedural: sky, width: 64}\n    cube_size: 8\n");
+  CommandResult r = envbake("bake " + (d / "job.yaml").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("job first failed: " + (d / "broken.hdr").string()), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "baked" / "first" / "manifest.json"));
+  ASSERT_TRUE(fs::exists(d / "baked" / "second" / "manifest.json")) << r.output;
+  const json m = manifest(d / "baked" / "second" / "manifest.json");
+  EXPECT_EQ(m["files"].size(), 6u);
+  for (auto& f : m["files"]) EXPECT_TRUE(fs::exists(d / "baked" / "second" / f["path"].get<std::string>()));
+}
+
+TEST(Cli, SunAboveHalfMaxIsClampedAndWarnedNeverInf) {
+  const fs::path d = scratch("halfmax");
+  write(d / "job.yaml",
+        "output_dir: .\njobs:\n  - name: sun\n    input: {procedural: point, width: 64, value: 1.0e7,"
+        " elevation_deg: 10, azimuth_deg: 20}\n    cube_size: 16\n"
+        "  - name: sunfloat\n    input: {procedural: point, width: 64, value: 1.0e7,"
+        " elevation_deg: 10, azimuth_deg: 20}\n    cube_size: 16\n    formats: [{format: exr, pixel: float}]\n");
+  CommandResult r = envbake("bake " + (d / "job.yaml").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json m = manifest(d / "sun" / "manifest.json");
+  bool warned = false;
+  for (auto& w : m["warnings"]) warned |= w.get<std::string>().find("clamped to 65504") != std::string::npos;
+  EXPECT_TRUE(warned) << m["warnings"].dump();
+  float maxHalf = 0, maxFloat = 0;
+  for (auto [job, maxv] : {std::pair{"sun", &maxHalf}, {"sunfloat", &maxFloat}}) {
+    const json jm = manifest(d / job / "manifest.json");
+    ASSERT_EQ(jm["files"].size(), 6u);
+    for (auto& f : jm["files"]) {
+      auto in = OIIO::ImageInput::open((d / job / f["path"].get<std::string>()).string());
+      ASSERT_TRUE(in);
+      std::vector<float> px(size_t(in->spec().width) * in->spec().height * 3);
+      in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, px.data());
+      for (float v : px) {
+        ASSERT_TRUE(std::isfinite(v)) << f["path"];
+        *maxv = std::max(*maxv, v);
+      }
+    }
+  }
+  EXPECT_EQ(maxHalf, 65504.0f);
+  EXPECT_GT(maxFloat, 65504.0f);
+}
+
+TEST(Cli, ManifestHasWhatTheConventionsAsk) {
+  const fs::path d = scratch("manifest");
+  write(d / "job.yaml", "output_dir: o\njobs:\n  - name: m\n    input: " ENVBAKE_SHARED_DIR
+                        "/hdri/potsdamer_platz_1k.hdr\n    cube_size: 32\n    rotation_deg: 15\n");
+  CommandResult r = envbake("bake --device cpu " + (d / "job.yaml").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json m = manifest(d / "o" / "m" / "manifest.json");
+  EXPECT_EQ(m["format_version"], 1);
+  EXPECT_EQ(m["envbake_version"], ENVBAKE_VERSION);
+  EXPECT_EQ(m["job"]["name"], "m");
+  EXPECT_EQ(m["input"]["width"], 1024);
+  EXPECT_EQ(m["input"]["height"], 512);
+  EXPECT_EQ(m["input"]["layout"], "equirect");
+  EXPECT_EQ(m["input"]["sha256"].get<std::string>().size(), 64u);
+  for (const char* k : {"max_luminance", "mean_luminance", "dynamic_range_log10", "nonfinite_texels", "negative_texels"})
+    EXPECT_TRUE(m["input"]["stats"].contains(k)) << k;
+  EXPECT_EQ(m["device"]["type"], "cpu");
+  const json& l0 = m["products"]["specular"]["levels"][0];
+  EXPECT_EQ(l0["level"], 0);
+  EXPECT_EQ(l0["face_size"], 32);
+  EXPECT_EQ(l0["roughness"], 0.0);
+  EXPECT_EQ(l0["alpha"], 0.0);
+  EXPECT_LT(std::fabs(l0["error"]["energy_relative_error"].get<double>()), 1e-4);
+  ASSERT_EQ(m["files"].size(), 6u);
+  const char* faces[] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+  for (int f = 0; f < 6; ++f) {
+    const json& e = m["files"][f];
+    EXPECT_EQ(e["face"], faces[f]);
+    EXPECT_EQ(e["product"], "specular");
+    EXPECT_EQ(e["level"], 0);
+    EXPECT_EQ(e["format"], "exr");
+    EXPECT_EQ(e["pixel"], "half");
+    EXPECT_EQ(e["encoding"], "linear");
+  }
+  EXPECT_TRUE(m["timings_ms"].contains("resample"));
+  EXPECT_TRUE(m["warnings"].is_array());
+}
+
+TEST(Cli, InfoAndDevices) {
+  CommandResult r = envbake("info " ENVBAKE_SHARED_DIR "/hdri/blender_world_forest.exr");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("1024x512"), std::string::npos);
+  EXPECT_NE(r.output.find("negative texels:     826"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dynamic range"), std::string::npos);
+  EXPECT_EQ(envbake("info /no/such/file.hdr").code, 1);
+  CommandResult dv = envbake("devices");
+  EXPECT_EQ(dv.code, 0);
+  EXPECT_NE(dv.output.find("compute units"), std::string::npos);
+  const fs::path d = scratch("baddevice");
+  write(d / "job.yaml", "jobs:\n  - name: a\n    input: {procedural: sky, width: 16}\n    cube_size: 4\n");
+  CommandResult bad = envbake("bake --device nosuch:3 " + (d / "job.yaml").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.output.find("no OpenCL device matches 'nosuch:3'"), std::string::npos) << bad.output;
+}

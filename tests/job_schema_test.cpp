@@ -1,0 +1,111 @@
+// host/job_schema.cpp: keys, types, ranges and where each error points.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "job_schema.h"
+
+using namespace envbake;
+namespace fs = std::filesystem;
+
+namespace {
+ParsedJobFile parse(const std::string& text) {
+  return parseJobText(text, (fs::temp_directory_path() / "envbake_schema_test.yaml").string());
+}
+std::string allErrors(const ParsedJobFile& p) {
+  std::string s;
+  for (auto& e : p.errors) s += e.str() + "\n";
+  return s;
+}
+}  // namespace
+
+TEST(JobSchema, DefaultsOfAMinimalJob) {
+  const ParsedJobFile p = parse("jobs:\n  - name: a\n    input: {procedural: sky}\n");
+  ASSERT_TRUE(p.ok()) << allErrors(p);
+  const Job& j = p.file.jobs.at(0);
+  EXPECT_EQ(j.cube_size, 256);
+  EXPECT_EQ(j.rotation_deg, 0.0);
+  EXPECT_TRUE(j.specular && j.irradiance && j.dfg);
+  EXPECT_FALSE(j.cdf);
+  ASSERT_EQ(j.formats.size(), 1u);
+  EXPECT_EQ(j.formats[0].exr.pixel, "half");
+  EXPECT_EQ(j.formats[0].exr.compression, "zip");
+  EXPECT_EQ(p.file.device, "auto");
+  EXPECT_EQ(fs::path(p.file.output_dir).filename(), "out");
+}
+
+TEST(JobSchema, UnknownKeyNamesLineColumnAndSuggestion) {
+  const ParsedJobFile p = parse("jobs:\n  - name: a\n    input: {procedural: sky}\n    cube_sise: 64\n");
+  ASSERT_EQ(p.errors.size(), 1u);
+  EXPECT_EQ(p.errors[0].line, 4);
+  EXPECT_EQ(p.errors[0].column, 5);
+  EXPECT_EQ(p.errors[0].key, "jobs[0].cube_sise");
+  EXPECT_NE(p.errors[0].message.find("did you mean 'cube_size'"), std::string::npos) << p.errors[0].message;
+}
+
+TEST(JobSchema, WrongTypesAndRangesAreAllReported) {
+  const ParsedJobFile p = parse(
+      "jobs:\n"
+      "  - name: a\n"
+      "    input: {procedural: sky, sun_radiance: [1, 2], width: 33}\n"
+      "    cube_size: 100\n"
+      "    rotation_deg: left\n"
+      "    specular: 3\n"
+      "    formats: [{format: png}, {format: exr, pixel: double}]\n");
+  const std::string all = allErrors(p);
+  EXPECT_EQ(p.errors.size(), 7u) << all;
+  EXPECT_NE(all.find("jobs[0].input.sun_radiance: expected a number or [r, g, b]"), std::string::npos) << all;
+  EXPECT_NE(all.find("jobs[0].input.width: must be even"), std::string::npos) << all;
+  EXPECT_NE(all.find("jobs[0].cube_size: 100 is not a power of two"), std::string::npos) << all;
+  EXPECT_NE(all.find("jobs[0].rotation_deg: expected a number, got 'left'"), std::string::npos) << all;
+  EXPECT_NE(all.find("jobs[0].specular: expected false or a map"), std::string::npos) << all;
+  EXPECT_NE(all.find("jobs[0].formats[0].format: 'png' output is not implemented"), std::string::npos) << all;
+  EXPECT_NE(all.find("jobs[0].formats[1].pixel: 'double' is not one of half float"), std::string::npos) << all;
+}
+
+TEST(JobSchema, MissingKeysInputsAndDuplicateNames) {
+  const ParsedJobFile p = parse(
+      "output_dir: x\n"
+      "jobs:\n"
+      "  - name: a\n"
+      "    input: no/such/map.hdr\n"
+      "  - name: a\n"
+      "    input: {procedural: sky}\n"
+      "  - input: {procedural: constant}\n"
+      "  - name: ../escape\n"
+      "    input: {procedural: point}\n");
+  const std::string all = allErrors(p);
+  EXPECT_NE(all.find("jobs[0].input: file not found"), std::string::npos) << all;
+  EXPECT_NE(all.find(":5:11: jobs[1].name: duplicate job name 'a'"), std::string::npos) << all;
+  EXPECT_NE(all.find("jobs[2].name: missing"), std::string::npos) << all;
+  EXPECT_NE(all.find("jobs[3].name: '../escape' must match"), std::string::npos) << all;
+}
+
+TEST(JobSchema, ProductBlocksAndPaths) {
+  const fs::path dir = fs::temp_directory_path() / "envbake_schema_paths";
+  fs::create_directories(dir / "maps");
+  std::ofstream(dir / "maps" / "a.hdr") << "x";
+  const std::string file = (dir / "job.yaml").string();
+  std::ofstream(file) << "output_dir: baked\ndevice: cpu\njobs:\n  - name: a\n    input: maps/a.hdr\n"
+                         "    irradiance: false\n    cdf: {}\n";
+  const ParsedJobFile p = parseJobFile(file);
+  ASSERT_TRUE(p.ok()) << allErrors(p);
+  EXPECT_EQ(p.file.output_dir, (dir / "baked").string());
+  EXPECT_EQ(p.file.device, "cpu");
+  EXPECT_EQ(p.file.jobs[0].input.path, (dir / "maps" / "a.hdr").string());
+  EXPECT_FALSE(p.file.jobs[0].irradiance);
+  EXPECT_TRUE(p.file.jobs[0].cdf);
+}
+
+TEST(JobSchema, YamlSyntaxErrorHasAPosition) {
+  const ParsedJobFile p = parse("jobs:\n  - name: [unclosed\n");
+  ASSERT_EQ(p.errors.size(), 1u);
+  EXPECT_GT(p.errors[0].line, 0);
+  EXPECT_NE(p.errors[0].message.find("YAML syntax"), std::string::npos);
+}
+
+TEST(JobSchema, ClosestKey) {
+  EXPECT_EQ(closestKey("rotaton_deg", {"rotation_deg", "cube_size"}), "rotation_deg");
+  EXPECT_EQ(closestKey("zzz", {"rotation_deg", "cube_size"}), "");
+}

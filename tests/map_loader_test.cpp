@@ -1,0 +1,95 @@
+// host/map_loader.cpp: formats, sanitising and the OpenEXR envmap convention.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+#include <limits>
+
+#include "map_loader.h"
+#include "map_stats.h"
+#include "test_support.h"
+
+using namespace envbake;
+namespace fs = std::filesystem;
+
+namespace {
+std::string writeFloatExr(const std::string& name, int w, int h, const std::vector<float>& rgb) {
+  const std::string path = (fs::temp_directory_path() / name).string();
+  auto out = OIIO::ImageOutput::create(path);
+  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
+  out->open(path, spec);
+  out->write_image(OIIO::TypeDesc::FLOAT, rgb.data());
+  out->close();
+  return path;
+}
+}  // namespace
+
+TEST(MapLoader, SanitisesAndCountsEveryKind) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  std::vector<float> rgb(8 * 4 * 3, 1.0f);
+  rgb[0] = nan;       // texel 0
+  rgb[3 + 1] = inf;   // texel 1
+  rgb[6 + 2] = -inf;  // texel 2
+  rgb[9] = -0.5f;     // texel 3
+  rgb[12] = 42.0f;    // texel 4: the largest finite value
+  const LoadedMap m = loadMap(writeFloatExr("envbake_bad_texels.exr", 8, 4, rgb));
+  EXPECT_EQ(m.counts.nan_texels, 1u);
+  EXPECT_EQ(m.counts.posinf_texels, 1u);
+  EXPECT_EQ(m.counts.neginf_texels, 1u);
+  EXPECT_EQ(m.counts.negative_texels, 1u);
+  EXPECT_EQ(m.counts.nonfinite(), 3u);
+  EXPECT_EQ(m.image.rgb[0], 0.0f);
+  EXPECT_EQ(m.image.rgb[4], 42.0f);
+  EXPECT_EQ(m.image.rgb[8], 0.0f);
+  EXPECT_EQ(m.image.rgb[9], 0.0f);
+  EXPECT_EQ(m.warnings.size(), 4u);
+  for (float v : m.image.rgb) EXPECT_TRUE(std::isfinite(v) && v >= 0);
+}
+
+TEST(MapLoader, ReadsRadianceAndTiledHalfExrWithEnvmap) {
+  const LoadedMap hdr = loadMap(test::sharedMap("st_fagans_interior_1k.hdr"));  // header repeats #?RADIANCE
+  EXPECT_EQ(hdr.image.width, 1024);
+  EXPECT_EQ(hdr.image.height, 512);
+  EXPECT_EQ(hdr.image.yaw_deg, 0.0);
+  const LoadedMap exr = loadMap(test::sharedMap("KernerEnvLatLong.exr"));  // half, tiled, mip-mapped, RGBA
+  EXPECT_EQ(exr.image.width, 1024);
+  EXPECT_EQ(exr.envmap, "latlong");
+  EXPECT_EQ(exr.image.yaw_deg, -90.0);  // OpenEXR latlong: +Z at the centre column
+  const MapStats s = computeStats(exr.image);
+  EXPECT_NEAR(s.max_luminance, 1678, 1.0);
+  EXPECT_NEAR(s.dynamic_range_log10, 5.58, 0.01);
+}
+
+TEST(MapLoader, StatsOfTheSunMap) {
+  const LoadedMap m = loadMap(test::sharedMap("pedestrian_overpass_1k.hdr"));
+  const MapStats s = computeStats(m.image);
+  EXPECT_GT(s.max_luminance, 65504);  // the sun exceeds the half maximum
+  EXPECT_NEAR(s.dynamic_range_log10, 7.26, 0.01);
+}
+
+TEST(MapLoader, ErrorsNameTheFile) {
+  const std::string missing = (fs::temp_directory_path() / "envbake_no_such_map.hdr").string();
+  try {
+    loadMap(missing);
+    FAIL();
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
+  }
+  // A cube strip is recognised but not read yet.
+  try {
+    loadMap(test::sharedMap("StageEnvCube.exr"));
+    FAIL();
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("strip"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MapLoader, GuessesLayouts) {
+  EXPECT_EQ(guessLayout(1000, 500, ""), "equirect");
+  EXPECT_EQ(guessLayout(400, 300, ""), "cross");
+  EXPECT_EQ(guessLayout(300, 400, ""), "cross");
+  EXPECT_EQ(guessLayout(256, 1536, ""), "strip");
+  EXPECT_EQ(guessLayout(256, 1536, "cube"), "strip");
+  EXPECT_EQ(guessLayout(100, 77, ""), "unknown");
+}
