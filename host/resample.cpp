@@ -9,9 +9,12 @@
 namespace envbake {
 
 int resampleRefinement(int w, int n) {
-  // Source texel width 2 pi / w at the equator against the smallest cube texel, (2 / n) / 3 at face corners.
-  const double ratio = (2.0 * kPi / w) / ((2.0 / n) / 3.0);
-  return std::clamp(int(std::ceil(2.0 * ratio)), 1, 64);
+  // Source texel width 2 pi / w at the equator against the smallest cube texel, (2 / n) / 3 at face corners;
+  // and cells no wider than a degree, so the chords that stand for arcs of parallels stay short.
+  const double texel = 2.0 * kPi / w;
+  const double ratio = texel / ((2.0 / n) / 3.0);
+  const int byCube = int(std::ceil(2.0 * ratio)), byArc = int(std::ceil(texel / (kPi / 180.0)));
+  return std::clamp(std::max(byCube, byArc), 1, 64);
 }
 
 CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, ResampleInfo* info) {
@@ -21,7 +24,7 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, ResampleI
   const int refine = resampleRefinement(w, n);
   const int gw = w * refine, gh = h * refine;
   // Cell edge tables: phi_i = 2 pi i / gw - pi (i = 0..gw), theta_j = pi j / gh (j = 0..gh).
-  std::vector<float> colCos(gw + 1), colSin(gw + 1), rowZ(gh + 1), rowS(gh + 1);
+  std::vector<float> colCos(gw + 1), colSin(gw + 1), rowZ(gh + 1), rowS(gh + 1), rowOmega(gh);
   for (int i = 0; i <= gw; ++i) {
     const double phi = 2.0 * kPi * i / gw - kPi;
     colCos[i] = float(std::cos(phi));
@@ -30,6 +33,12 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, ResampleI
   for (int j = 0; j <= gh; ++j) {
     rowZ[j] = float(std::cos(kPi * j / gh));
     rowS[j] = float(std::sin(kPi * j / gh));
+  }
+  // Cell solid angle of row j: (2 pi / gw) (cos theta_j - cos theta_j+1), as 2 sin(mid) sin(half-width) so the
+  // difference does not cancel.
+  for (int j = 0; j < gh; ++j) {
+    const double t0 = kPi * j / gh, t1 = kPi * (j + 1) / gh;
+    rowOmega[j] = float((2.0 * kPi / gw) * 2.0 * std::sin(0.5 * (t0 + t1)) * std::sin(0.5 * (t1 - t0)));
   }
   rowZ[0] = 1.0f;
   rowS[0] = 0.0f;
@@ -44,7 +53,8 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, ResampleI
     auto input = [&](auto& v) {
       return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(v[0]), v.data());
     };
-    cl::Buffer srcBuf = input(pixels), cc = input(colCos), cs = input(colSin), rz = input(rowZ), rs = input(rowS);
+    cl::Buffer srcBuf = input(pixels), cc = input(colCos), cs = input(colSin), rz = input(rowZ), rs = input(rowS),
+               ro = input(rowOmega);
     cl::Buffer dstBuf(ctx, CL_MEM_WRITE_ONLY, out.size() * sizeof(cl_float4));
     cl::Kernel k(cl.program("resample.cl"), "resample_footprint");
     k.setArg(0, srcBuf);
@@ -55,10 +65,11 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, ResampleI
     k.setArg(5, cs);
     k.setArg(6, rz);
     k.setArg(7, rs);
-    k.setArg(8, cl_float(std::cos(yaw)));
-    k.setArg(9, cl_float(std::sin(yaw)));
-    k.setArg(10, cl_int(n));
-    k.setArg(11, dstBuf);
+    k.setArg(8, ro);
+    k.setArg(9, cl_float(std::cos(yaw)));
+    k.setArg(10, cl_float(std::sin(yaw)));
+    k.setArg(11, cl_int(n));
+    k.setArg(12, dstBuf);
     cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
     cl.queue().enqueueReadBuffer(dstBuf, CL_TRUE, 0, out.size() * sizeof(cl_float4), out.data());
     return 0;

@@ -14,7 +14,8 @@ struct ResampleInfo {
   double kernel_ms = 0;
 };
 
-// Source cells per source texel side: enough that a cell is at most half a cube texel across.
+// Source cells per source texel side: enough that a cell is at most half the smallest cube texel across and
+// at most a degree wide.
 int resampleRefinement(int sourceWidth, int faceSize);
 
 CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int faceSize, ResampleInfo* info = nullptr);

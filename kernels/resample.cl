@@ -39,24 +39,28 @@ inline int clip_axis(float2* p, int count, int axis, float edge, float sign) {
 }
 
 // Solid-angle-weighted area of a polygon in the face plane: its area times the density at its centroid.
+// Coordinates are taken relative to the first vertex: cells can be 1e-4 across at coordinates near 1, where
+// absolute cross products would cancel away most of a float's digits.
 inline float weighted_area(const float2* p, int count) {
+  const float2 o = p[0];
   float a = 0.0f, cx = 0.0f, cy = 0.0f;
-  for (int i = 0; i < count; ++i) {
-    float2 q = p[i], r = p[(i + 1) % count];
+  for (int i = 1; i + 1 < count; ++i) {
+    float2 q = p[i] - o, r = p[i + 1] - o;
     float c = q.x * r.y - r.x * q.y;
     a += c;
     cx += (q.x + r.x) * c;
     cy += (q.y + r.y) * c;
   }
   if (fabs(a) < 1e-30f) return 0.0f;
-  cx /= 3.0f * a;
-  cy /= 3.0f * a;
+  cx = o.x + cx / (3.0f * a);
+  cy = o.y + cy / (3.0f * a);
   float r2 = 1.0f + cx * cx + cy * cy;
   return 0.5f * fabs(a) * rsqrt(r2) / r2;
 }
 
 kernel void resample_footprint(global const float4* src, int w, int h, int refine, global const float* col_cos,
                                global const float* col_sin, global const float* row_cos, global const float* row_sin,
+                               global const float* row_omega,
                                float yaw_cos, float yaw_sin, int n, global float4* dst) {
   int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
   if (i >= n || j >= n) return;
@@ -90,12 +94,12 @@ kernel void resample_footprint(global const float4* src, int w, int h, int refin
       khi = gw - 1;
     }
   }
-  const float dphi_cell = 2.0f * PI_F / gw;
   float4 e = (float4)(0.0f), e_comp = (float4)(0.0f);
   float area = 0.0f, area_comp = 0.0f;
   for (int cj = jlo; cj <= jhi; ++cj) {
     const float z0 = row_cos[cj], z1 = row_cos[cj + 1], s0 = row_sin[cj], s1 = row_sin[cj + 1];
-    const float omega = dphi_cell * (z0 - z1);
+    // The cell's exact solid angle, tabulated in double: z0 - z1 in float loses its digits near the poles.
+    const float omega = row_omega[cj];
     for (int k = klo; k <= khi; ++k) {
       const int ci = ((k % gw) + gw) % gw;
       const float cp0 = col_cos[ci], sp0 = col_sin[ci], cp1 = col_cos[ci + 1], sp1 = col_sin[ci + 1];

@@ -1,6 +1,7 @@
 // Level 0 on the device (kernels/resample.cl) against the brute-force CPU reference (host/reference/resample.cpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "conventions.h"
@@ -139,7 +140,32 @@ TEST(Resample, EnergyKeptOnEveryRealEquirectMap) {
       const CubeMap cube = resampleToCube(runtime(), m.image, n);
       const double ratio = cubeEnergy(cube) / st.energy;
       std::printf("[ measured ] %s -> %d: energy %+.2e\n", name, n, ratio - 1);
-      EXPECT_NEAR(ratio, 1.0, 1e-3) << name << " at " << n;
+      EXPECT_NEAR(ratio, 1.0, 1e-4) << name << " at " << n;
+    }
+  }
+}
+
+TEST(Resample, OneBrightTexelAtThePoleOnAFaceEdgeAndAtACubeCorner) {
+  // Directions where the mappings are singular or texels meet: the pole (centre of +Y), the +X/+Z edge, the
+  // (1, 1, 1) corner, the equirect seam (-X).
+  const std::pair<double, double> where[] = {{90, 0}, {0, 45}, {35.26439, 45}, {0, 180}, {-90, 0}};
+  for (auto [elevation, azimuth] : where) {
+    ProceduralSpec s;
+    s.kind = "point";
+    s.width = 512;
+    s.value = {1e6f, 1e6f, 1e6f};
+    s.background = {0.1f, 0.1f, 0.1f};
+    s.elevation_deg = elevation;
+    s.azimuth_deg = azimuth;
+    const EquirectImage img = generateProcedural(runtime(), s);
+    const double energy = computeStats(img).energy;
+    for (int n : {2, 64, 256}) {
+      ResampleInfo info;
+      const CubeMap cube = resampleToCube(runtime(), img, n, &info);
+      const double ratio = cubeEnergy(cube) / energy;
+      EXPECT_NEAR(ratio, 1.0, 1e-4) << "elevation " << elevation << " azimuth " << azimuth << " face size " << n;
+      EXPECT_LT(info.max_solid_angle_error, 1e-4) << n;
+      for (float v : cube.rgb) ASSERT_TRUE(std::isfinite(v) && v >= 0);
     }
   }
 }
