@@ -4,10 +4,10 @@
 // line is invalid (nothing was baked).
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
-#include <unistd.h>
+#include <memory>
 
 #include "bake.h"
 #include "job_schema.h"
