@@ -240,8 +240,9 @@ void readProcedural(Reader& r, const YAML::Node& n, const std::string& key, Proc
 }
 
 void readFormats(Reader& r, const YAML::Node& n, const std::string& key, std::vector<OutputFormat>& out) {
-  if (!n.IsSequence()) {
-    r.error(n, key, "expected a list of formats such as [{format: exr, pixel: half}], got " + Reader::describe(n));
+  if (!n.IsSequence() || n.size() == 0) {
+    r.error(n, key, "expected a non-empty list of formats such as [{format: exr, pixel: half}], got " +
+                        Reader::describe(n));
     return;
   }
   out.clear();

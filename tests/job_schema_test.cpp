@@ -98,6 +98,12 @@ TEST(JobSchema, ProductBlocksAndPaths) {
   EXPECT_TRUE(p.file.jobs[0].cdf);
 }
 
+TEST(JobSchema, EmptyFormatsListIsAnError) {
+  const ParsedJobFile p = parse("jobs:\n  - name: a\n    input: {procedural: sky}\n    formats: []\n");
+  ASSERT_EQ(p.errors.size(), 1u) << allErrors(p);
+  EXPECT_EQ(p.errors[0].key, "jobs[0].formats");
+}
+
 TEST(JobSchema, YamlSyntaxErrorHasAPosition) {
   const ParsedJobFile p = parse("jobs:\n  - name: [unclosed\n");
   ASSERT_EQ(p.errors.size(), 1u);
