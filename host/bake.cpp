@@ -96,7 +96,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
       input["sha256"] = sha256Bytes(img.rgb.data(), img.rgb.size() * sizeof(float));
       input["sha256_of"] = "generated float32 RGB texels";
       input["format"] = "procedural";
-      timings["generate"] = sw.lapMs();
+        timings["generate"] = sw.lapMs();
     } else {
       stage("load");
       LoadedMap m = loadMap(job.input.path);
@@ -106,6 +106,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
       input["path"] = job.input.path;
       input["sha256"] = sha256File(job.input.path);
       input["format"] = m.file_format;
+      input["layout"] = m.layout;
       if (!m.envmap.empty()) input["envmap"] = m.envmap;
       timings["load"] = sw.lapMs();
     }

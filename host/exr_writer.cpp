@@ -22,7 +22,6 @@ ExrWriteResult writeExrRgb(const std::string& path, int width, int height, const
       v = kHalfMax;
       ++r.clamped_values;
     }
-    r.max_written = std::max(r.max_written, v);
   }
   writeAtomically(path, [&](const std::string& tmp) {
     auto out = OIIO::ImageOutput::create("openexr");

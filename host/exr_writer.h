@@ -16,7 +16,6 @@ struct ExrSettings {
 
 struct ExrWriteResult {
   size_t clamped_values = 0;  // channel values clamped to 65504 (half only)
-  float max_written = 0;
 };
 
 // Writes width x height RGB floats (row 0 at the top) to path, atomically. Throws std::runtime_error naming

@@ -21,7 +21,6 @@ MapStats computeStats(const EquirectImage& img) {
       minY = std::min(minY, y);
       maxY = std::max(maxY, y);
       if (y > 0) minNZ = std::min(minNZ, y);
-      else ++s.zero_texels;
       row += y;
     }
     energy += row * w;

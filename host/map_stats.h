@@ -11,7 +11,6 @@ struct MapStats {
   double max_over_mean = 0;
   double dynamic_range_log10 = 0;
   double energy = 0;  // integral of Y over the sphere (sum of Y * exact texel solid angle)
-  size_t zero_texels = 0;
 };
 
 MapStats computeStats(const EquirectImage& img);

@@ -75,11 +75,14 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, ResampleI
     return 0;
   });
   CubeMap cube(n);
+  // Every face has the same texel solid angles: one table of n * n serves all six.
+  std::vector<double> omega(size_t(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = cubeTexelSolidAngle(i, j, n);
   double worstArea = 0;
   for (size_t t = 0; t < out.size(); ++t) {
     for (int ch = 0; ch < 3; ++ch) cube.rgb[t * 3 + ch] = out[t].s[ch];
-    const int i = int(t % n), j = int((t / n) % n);
-    worstArea = std::max(worstArea, std::fabs(out[t].s[3] / cubeTexelSolidAngle(i, j, n) - 1.0));
+    worstArea = std::max(worstArea, std::fabs(out[t].s[3] / omega[t % omega.size()] - 1.0));
   }
   if (info) {
     info->refine = refine;

@@ -54,13 +54,10 @@ TEST(Procedural, SunSitsWhereElevationAndAzimuthSay) {
 }
 
 TEST(Procedural, ConstantIsTheValueEverywhere) {
-  ProceduralSpec s;
-  s.kind = "constant";
-  s.width = 16;
-  s.value = {0.5f, 2.0f, 7.0f};
-  const EquirectImage img = generateProcedural(runtime(), s);
+  const Rgb value{0.5f, 2.0f, 7.0f};
+  const EquirectImage img = constantMap(16, value);
   for (size_t t = 0; t < img.texels(); ++t)
-    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(img.rgb[3 * t + ch], s.value[ch]);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(img.rgb[3 * t + ch], value[ch]);
 }
 
 TEST(Procedural, PointIsOneTexel) {

@@ -116,16 +116,13 @@ TEST(Resample, RotationMatchesReference) {
 }
 
 TEST(Resample, FurnaceIsExact) {
-  ProceduralSpec s;
-  s.kind = "constant";
-  s.width = 64;
-  s.value = {1.5f, 0.25f, 3.0f};
-  const EquirectImage img = generateProcedural(runtime(), s);
+  const Rgb value{1.5f, 0.25f, 3.0f};
+  const EquirectImage img = constantMap(64, value);
   for (int n : {1, 2, 7, 16, 256}) {
     const CubeMap cube = resampleToCube(runtime(), img, n);
     double worst = 0;
     for (size_t t = 0; t < cube.rgb.size(); t += 3)
-      for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::fabs(cube.rgb[t + ch] / s.value[ch] - 1.0));
+      for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::fabs(cube.rgb[t + ch] / value[ch] - 1.0));
     EXPECT_LT(worst, 1e-5) << "face size " << n;
   }
 }

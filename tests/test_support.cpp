@@ -31,6 +31,14 @@ EquirectImage downsize(const EquirectImage& img, int f) {
   return out;
 }
 
+EquirectImage constantMap(int width, const Rgb& value) {
+  ProceduralSpec s;
+  s.kind = "constant";
+  s.width = width;
+  s.value = value;
+  return generateProcedural(runtime(), s);
+}
+
 ErrorStats compareLuminance(const std::vector<float>& rgb, const std::vector<double>& ref, double relFloor) {
   const size_t n = ref.size() / 3;
   double meanRef = 0;

@@ -7,6 +7,7 @@
 #include "cube_map.h"
 #include "equirect_image.h"
 #include "opencl_runtime.h"
+#include "procedural.h"
 
 namespace envbake::test {
 
@@ -16,6 +17,9 @@ std::string sharedMap(const std::string& name);  // ../shared/hdri/<name>
 
 // Box-downsizes an equirect by an integer factor (plain texel average: a test input, not a product).
 EquirectImage downsize(const EquirectImage& img, int factor);
+
+// The procedural constant map (the white furnace) of the given width and colour, made on the device.
+EquirectImage constantMap(int width, const Rgb& value);
 
 struct ErrorStats {
   double rel_rmse = 0;       // sqrt(mean((Y - Yref)^2)) / mean(Yref)
