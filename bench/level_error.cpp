@@ -27,12 +27,8 @@
 // stratified points per texel weighted by the exact solid-angle density; its own sampling error is about
 // 1 / (64 * 8) of a texel edge's share, far below the level-0 errors of either tool except on the sun.
 //
-// cmgen (filament 1.9, --no-mirror --format=exr --ibl-ld=DIR) writes DIR/<map>/m<k>_<face>.exr, face in
-// px nx py ny pz nz, K = log2(size) - 3 levels (256 -> 5 levels, 256 ... 16), level k at lod = k / (K - 1),
-// perceptual roughness 1 - sqrt(1 - lod), alpha = roughness^2 (its log prints both). It maps a direction to the
-// equirect by u = 0.5 + atan2(x, z) / 2pi, ours is atan2(z, x): x and z swap, a mirror, which --no-mirror keeps.
-// It also ignores OpenEXR's envmap attribute, so a latlong EXR is compared with the reference in the file's own
-// orientation (yaw 0) for cmgen.
+// cmgen's files, levels, alphas and face mapping: host/cmgen_levels.h. It ignores OpenEXR's envmap attribute, so
+// a latlong EXR is compared with the reference in the file's own orientation (yaw 0) for cmgen.
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -52,9 +48,11 @@
 #include <tuple>
 #include <vector>
 
+#include "cmgen_levels.h"
 #include "conventions.h"
 #include "cube_pyramid.h"
 #include "map_loader.h"
+#include "reference/resample.h"
 #include "reference/specular.h"
 
 using namespace envbake;
@@ -63,30 +61,7 @@ using reference::TexelId;
 
 namespace {
 
-// One orientation of a square face: our texel (i, j) is cmgen's pixel (x, y) with (x, y) = (i, j), then swapped
-// if transpose, then x = n-1-x if flipX, then y = n-1-y if flipY.
-struct Orient {
-  int file;  // cmgen face file 0..5 = px nx py ny pz nz
-  bool transpose, flipX, flipY;
-};
-
-// Our face F (+X -X +Y -Y +Z -Z) lies in cmgen's file kCmgenFace[F]. Found by `orient` (every file, all 8
-// orientations, level 0 of both tools) on potsdamer_platz_1k and venice_sunset_1k at 256, where the match is
-// unambiguous (best relRMSE about 1/20 of the runner-up on every face); `errors` re-checks it on every map.
-// It is the x <-> z swap and nothing else: cmgen's px file holds our +Z face, nx our -Z, pz our +X, nz our -X,
-// py / ny our +Y / -Y; the four side faces are mirrored left-right, py is transposed (our (i, j) is its (j, i)),
-// ny is transposed and turned 180 degrees (our (i, j) is its (n-1-j, n-1-i)).
-// (Derivation, which agrees: cmgen's faces are OpenGL's, like ours, but its texel direction (x, y, z) is our
-// direction (z, y, x); e.g. its px texel (1, -b, -a) is our (-a, -b, 1), our +Z face at column -a.)
-constexpr std::array<Orient, 6> kCmgenFace{{
-    {4, false, true, false},  // our +X = cmgen pz, mirrored left-right
-    {5, false, true, false},  // our -X = cmgen nz, mirrored left-right
-    {2, true, false, false},  // our +Y = cmgen py, transposed
-    {3, true, true, true},    // our -Y = cmgen ny, transposed and turned 180 degrees
-    {0, false, true, false},  // our +Z = cmgen px, mirrored left-right
-    {1, false, true, false},  // our -Z = cmgen nx, mirrored left-right
-}};
-
+using Orient = FaceOrient;
 const char* kSuffix[6] = {"px", "nx", "py", "ny", "pz", "nz"};
 
 struct Face {
@@ -100,28 +75,8 @@ struct Face {
 using Level = std::array<Face, 6>;  // in the producer's own face order
 
 Face readFace(const fs::path& p) {
-  auto in = OIIO::ImageInput::open(p.string());
-  if (!in) throw std::runtime_error(p.string() + ": cannot read: " + OIIO::geterror());
-  const auto& spec = in->spec();
-  if (spec.width != spec.height) throw std::runtime_error(p.string() + ": not square");
-  Face f;
-  f.n = spec.width;
-  const int nc = spec.nchannels;
-  std::vector<float> buf(size_t(f.n) * f.n * nc);
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, buf.data()))
-    throw std::runtime_error(p.string() + ": cannot decode: " + in->geterror());
-  f.rgb.resize(size_t(f.n) * f.n * 3);
-  for (size_t t = 0; t < size_t(f.n) * f.n; ++t)
-    for (int c = 0; c < 3; ++c) f.rgb[t * 3 + c] = buf[t * nc + (nc >= 3 ? c : 0)];
-  return f;
-}
-
-std::pair<int, int> orientPixel(const Orient& o, int i, int j, int n) {
-  int x = i, y = j;
-  if (o.transpose) std::swap(x, y);
-  if (o.flipX) x = n - 1 - x;
-  if (o.flipY) y = n - 1 - y;
-  return {x, y};
+  FaceImage f = readFaceImage(p.string());
+  return Face{f.n, std::move(f.rgb)};
 }
 
 // ---- the producers' levels --------------------------------------------------------------------------------
@@ -201,48 +156,13 @@ std::vector<ToolLevel> cmgenLevels(const fs::path& dir) {
     t.n = t.faces[0].n;
     out.push_back(std::move(t));
   }
-  const int K = int(out.size());
-  for (auto& t : out) {
-    const double lod = K > 1 ? double(t.level) / (K - 1) : 0.0;
-    const double r = 1.0 - std::sqrt(1.0 - lod);
-    t.alpha = r * r;
-  }
+  for (auto& t : out) t.alpha = cmgenAlpha(t.level, int(out.size()));
   return out;
 }
 
 // ---- the texels compared ----------------------------------------------------------------------------------
 
 // ---- references -------------------------------------------------------------------------------------------
-
-// Box filter of the piecewise-constant source over each listed cube texel, s x s stratified points per texel
-// weighted by the solid-angle density 1 / (1 + a^2 + b^2)^(3/2).
-std::vector<std::array<double, 3>> boxTexels(const EquirectImage& img, double yaw, int n, int s,
-                                             const std::vector<TexelId>& texels) {
-  std::vector<std::array<double, 3>> out(texels.size());
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned th = 0; th < threads; ++th)
-    pool.emplace_back([&, th] {
-      for (size_t k = th; k < texels.size(); k += threads) {
-        const TexelId& x = texels[k];
-        double acc[3] = {0, 0, 0}, wsum = 0;
-        for (int q = 0; q < s; ++q)
-          for (int p = 0; p < s; ++p) {
-            const double a = 2.0 * (x.i + (p + 0.5) / s) / n - 1.0, b = 2.0 * (x.j + (q + 0.5) / s) / n - 1.0;
-            const double w = std::pow(1.0 + a * a + b * b, -1.5);
-            const UV uv = directionToEquirect(rotateY(normalize(cubeDirection(x.face, a, b)), -yaw));
-            const int i = std::min(int(uv.u * img.width), img.width - 1);
-            const int j = std::min(int(uv.v * img.height), img.height - 1);
-            const float* px = img.at(i, j);
-            for (int c = 0; c < 3; ++c) acc[c] += w * px[c];
-            wsum += w;
-          }
-        out[k] = {acc[0] / wsum, acc[1] / wsum, acc[2] / wsum};
-      }
-    });
-  for (auto& t : pool) t.join();
-  return out;
-}
 
 struct Reference {
   const EquirectImage* img;
@@ -251,6 +171,12 @@ struct Reference {
   std::map<double, reference::SourceTexels> src;  // by yaw
   std::map<std::tuple<int, double, double>, std::vector<std::array<double, 3>>> cache;  // (n, alpha, yaw)
   double seconds = 0;
+
+  std::vector<std::array<double, 3>> boxAt(double yaw, int n, const std::vector<TexelId>& texels) const {
+    EquirectImage view = *img;  // a shallow change of yaw would do; the copy is small next to the reference's work
+    view.yaw_deg = yaw;
+    return reference::boxFilteredTexels(view, n, boxS, texels);
+  }
 
   const std::vector<std::array<double, 3>>& get(int n, double alpha, double yaw, double& secs) {
     auto key = std::make_tuple(n, alpha, yaw);
@@ -272,7 +198,7 @@ struct Reference {
             v.push_back({p[0], p[1], p[2]});
           }
         } else {
-          v = boxTexels(*img, yaw, n, boxS, texels);
+          v = boxAt(yaw, n, texels);
         }
       } else {
         auto s = src.find(yaw);
@@ -280,7 +206,7 @@ struct Reference {
         v = reference::prefilteredTexels(s->second, n, alpha, texels);
       }
     } else if (alpha == 0) {
-      v = boxTexels(*img, yaw, n, boxS, texels);
+      v = boxAt(yaw, n, texels);
     } else {
       auto s = src.find(yaw);
       if (s == src.end()) {

@@ -21,6 +21,7 @@
 #include "exr_writer.h"
 #include "map_loader.h"
 #include "map_stats.h"
+#include "preview.h"
 #include "procedural.h"
 #include "specular.h"
 #include "sha256.h"
@@ -153,7 +154,7 @@ std::string inputContentHash(const Job& job) {
   return sha256File(job.input.path);
 }
 
-bool upToDate(const JobFile& file, const Job& job, std::string& reason) {
+bool upToDate(const JobFile& file, const Job& job, std::string& reason, const BakeRunOptions& run) {
   const fs::path dir = fs::path(file.output_dir) / job.name, mpath = dir / "manifest.json";
   std::error_code ec;
   if (!fs::is_regular_file(mpath, ec)) {
@@ -177,7 +178,8 @@ bool upToDate(const JobFile& file, const Job& job, std::string& reason) {
     return false;
   }
   try {
-    if (!m.contains("input") || m["input"].value("sha256", "") != inputContentHash(job)) {
+    const char* key = job.input.is_procedural ? "spec_sha256" : "sha256";
+    if (!m.contains("input") || m["input"].value(key, "") != inputContentHash(job)) {
       reason = "input content changed";
       return false;
     }
@@ -185,16 +187,24 @@ bool upToDate(const JobFile& file, const Job& job, std::string& reason) {
     reason = e.what();
     return false;
   }
-  for (const json& f : m.value("files", json::array()))
+  bool preview = false;
+  for (const json& f : m.value("files", json::array())) {
     if (!fs::is_regular_file(dir / f.value("path", std::string()), ec)) {
       reason = "file missing: " + f.value("path", std::string());
       return false;
     }
+    preview |= f.value("product", "") == "preview";
+  }
+  if (run.preview && !preview && (job.specular || job.irradiance)) {
+    reason = "no preview.png yet";
+    return false;
+  }
   reason = "unchanged";
   return true;
 }
 
-JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress) {
+JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress,
+                  const BakeRunOptions& run) {
   JobResult res;
   res.name = job.name;
   const auto start = std::chrono::steady_clock::now();
@@ -220,6 +230,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
       input["procedural"] = proceduralJson(job.input.procedural);
       input["sha256"] = sha256Bytes(img.rgb.data(), img.rgb.size() * sizeof(float));
       input["sha256_of"] = "generated float32 RGB texels";
+      input["spec_sha256"] = inputContentHash(job);  // what a re-bake compares: the spec, not the device's rounding
       input["format"] = "procedural";
         timings["generate"] = sw.lapMs();
     } else {
@@ -280,13 +291,17 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
     else if (job.cube_size == 0)
       cubeSizeJson["rule"] = "largest power of two N with N <= source width / pi (" + std::to_string(img.width) +
                              " / pi): face-centre texels (2/N rad) not finer than the source's (2 pi/W rad)";
+    std::optional<SpecularChain> chainKept;  // for the preview
+    std::optional<CubeMap> irradianceCube;
+    std::optional<DfgLut> dfgLut;
     if (job.specular) {
       // 2. The chain on the device: level 0 (footprint), then every rougher level.
       stage("specular");
-      const SpecularChain chain = [&] {
+      chainKept = [&] {
         std::lock_guard lock(cl.deviceMutex());
         return bakeSpecularChain(cl, img, cubeSize, job.specular_settings, native);
       }();
+      const SpecularChain& chain = *chainKept;
       timings["specular"] = sw.lapMs();
 
       // 3. Files.
@@ -388,6 +403,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
           {"method", "GGX prefiltering at alpha 1 (the cosine lobe): exact bright texels + quadrature over every "
                      "texel of a 32^2-per-face level of the remainder"},
           {"bright_texels", ir.bright_texels},
+          {"error_target", 0.01},
           {"error", {{"estimated_rel_rmse", 3e-4},
                      {"basis", "measured against the brute-force reference on the eight real maps and suns of 1e2..1e6: at most 0.030% "
                                "relRMSE (tests/irradiance_test.cpp, bench/speed-accuracy)"}}},
@@ -403,6 +419,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
           {"cube_ms", ir.cube_ms},
           {"sh_ms", ir.sh_ms}};
       irradianceE = ir.irradiance;
+      irradianceCube = ir.cube;
       if (ir.sh_error.rel_rmse > is.sh_max_error) {
         char w[256];
         std::snprintf(w, sizeof w,
@@ -426,6 +443,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
       }();
       for (float v : lut.rg)
         if (!std::isfinite(v)) throw std::runtime_error("the DFG LUT holds a non-finite value (internal error)");
+      dfgLut = lut;
       timings["dfg"] = sw.lapMs();
       fs::create_directories(outDir / "dfg");
       const bool ms = lut.multiscatter;
@@ -452,6 +470,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
           {"samples", lut.samples},
           {"sampling", dfgSamplingName(lut.sampling)},
           {"error", {{"max_abs_error", 3.2e-4},
+                     {"error_target", 1e-3},
                      {"basis", "measured against a double-precision quadrature on 16x16 and 32x32 tables "
                                "(tests/dfg_test.cpp)"}}},
           {"kernel_ms", lut.kernel_ms}};
@@ -529,6 +548,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
           {"weight", t.compensated ? "max(max(Y, 0) - mean Y, 0) * sin(theta_j), mean Y solid-angle weighted "
                                      "(pbrt-v4's MIS-compensated distribution)"
                                    : "max(Y, 0) * sin(theta_j)"},
+          {"mis_compensation", t.compensated},
           {"mean_luminance", t.mean_luminance},
           {"integral", t.integral},
           {"integral_of", "w over (u, v) in [0, 1]^2: (1/H) sum_j row_integrals[j]"},
@@ -547,6 +567,39 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
           {"binary_header", nlohmann::ordered_json::parse(header)},
           {"kernel_ms", t.kernel_ms}};
       timings["cdf_write"] = sw.lapMs();
+    }
+
+    if (run.preview && (chainKept || irradianceCube)) {
+      stage("preview");
+      PreviewInput pin;
+      if (chainKept)
+        for (const SpecularLevel& lv : chainKept->levels) {
+          pin.specular.push_back(&lv.cube);
+          pin.specular_roughness.push_back(lv.plan.roughness);
+        }
+      pin.irradiance = irradianceCube ? &*irradianceCube : nullptr;
+      pin.dfg = dfgLut ? &*dfgLut : nullptr;
+      const PreviewImage pv = renderPreview(pin);
+      writePreview((outDir / "preview.png").string(), pv);
+      const PreviewLayout lay = previewLayout(int(pin.specular.size()), pin.irradiance != nullptr);
+      files.push_back(
+          {{"path", "preview.png"},
+           {"product", "preview"},
+           {"width", pv.width},
+           {"height", pv.height},
+           {"format", "png"},
+           {"pixel", "uint8"},
+           {"channels", "RGBA (alpha 255)"},
+           {"encoding", "sRGB of the ACES fitted curve (Narkowicz 2015) of exposure * linear; for looking at, not "
+                        "for loading"},
+           {"exposure", pv.exposure},
+           {"log_average_luminance", pv.log_average_luminance},
+           {"layout", "row 1: level 0 as a lat-long; row 2: specular levels 1.. and the irradiance cube as lat-longs; "
+                      "then spheres of roughness 0, 0.2 ... 1 lit by the baked maps: metal (f0 0.95), then dielectric "
+                      "(f0 0.04, albedo 0.8); host/preview.h"},
+           {"brdf", pin.dfg ? "the baked DFG LUT" : "Karis' EnvBRDFApprox (the job bakes no DFG LUT)"},
+           {"thumbnails", lay.levels.size() + (pin.irradiance ? 1 : 0)}});
+      timings["preview"] = sw.lapMs();
     }
 
     timings["total"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -23,8 +23,14 @@ struct JobResult {
 
 using ProgressFn = std::function<void(const std::string& job, const std::string& stage)>;
 
+// What the command line decides for every job of a run.
+struct BakeRunOptions {
+  bool preview = true;  // write preview.png (host/preview.h)
+};
+
 // Never throws for a job's own failure: the result says what went wrong.
-JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress = {});
+JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress = {},
+                  const BakeRunOptions& run = {});
 
 // The hash of everything a job's outputs depend on besides its input's content and the envbake version: every
 // effective setting, in a canonical JSON form.
@@ -33,7 +39,7 @@ std::string jobSettingsHash(const Job& job);
 // procedural input, the hash of its spec. Throws when a file cannot be read.
 std::string inputContentHash(const Job& job);
 // Whether the job's last outputs still hold: same input content, settings and envbake version, and every file its
-// manifest lists exists. reason says why not (or "unchanged").
-bool upToDate(const JobFile& file, const Job& job, std::string& reason);
+// manifest lists exists (and, when run.preview, preview.png is among them). reason says why not (or "unchanged").
+bool upToDate(const JobFile& file, const Job& job, std::string& reason, const BakeRunOptions& run = {});
 
 }  // namespace envbake

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "atomic_file.h"
+#include "cmgen_levels.h"
 #include "conventions.h"
 #include "irradiance.h"
 #include "map_loader.h"
@@ -20,9 +21,51 @@ namespace envbake {
 
 namespace fs = std::filesystem;
 
-std::vector<ChartRow> chartJobs(ClRuntime& cl, const JobFile&, const std::vector<const Job*>& jobs,
-                                const ChartOptions& opt, const std::function<void(const std::string&)>& progress) {
-  std::vector<ChartRow> rows;
+namespace {
+
+// cmgen's points for one job: its whole run timed, each level k >= 1 against the reference at its own alpha, in
+// the file's own orientation.
+void chartCmgen(const std::string& exe, const Job& job, const EquirectImage& img, int n0, const fs::path& work,
+                const ChartOptions& opt, ChartResult& result, const std::function<void(const std::string&)>& progress) {
+  auto skip = [&](const std::string& why) { result.notes.push_back(job.name + ": no cmgen points: " + why); };
+  if (job.input.is_procedural) return skip("a procedural input (cmgen reads files only)");
+  if (job.input.path.find("{face}") != std::string::npos || job.input.scale != 1.0)
+    return skip("cmgen cannot read face patterns or apply input scale");
+  if (progress) progress(job.name + ": cmgen");
+  const CmgenRun run = runCmgen(exe, job.input.path, n0, (work / job.name).string());
+  fs::remove_all(work / job.name);
+  if (!run.ok) return skip(run.error);
+  EquirectImage asIs = img;  // cmgen sees the file's pixels as they are: yaw 0
+  asIs.yaw_deg = 0;
+  const reference::SourceTexels ref = reference::sourceTexels(asIs);
+  for (const CmgenLevel& lv : run.levels) {
+    if (lv.level == 0) continue;
+    if (progress) progress(job.name + ": cmgen level " + std::to_string(lv.level) + " reference");
+    const auto ids = reference::texelSubset(lv.cube.size, size_t(opt.texels), 16);
+    const auto truth = reference::prefilteredTexels(ref, lv.cube.size, lv.alpha, ids);
+    const reference::TexelErrors e = reference::compareTexels(lv.cube, ids, truth);
+    result.rows.push_back({job.name, "cmgen", 0, lv.level, lv.alpha, run.seconds / double(run.levels.size()),
+                           e.rel_rmse, e.max_rel_error});
+    if (e.nonfinite)
+      result.notes.push_back(job.name + ": cmgen level " + std::to_string(lv.level) + " holds " +
+                             std::to_string(e.nonfinite) + " non-finite texels among those compared");
+  }
+  if (img.yaw_deg != 0)
+    result.notes.push_back(job.name + ": cmgen ignores the file's envmap convention and rotation_deg: its levels are "
+                                      "compared with the reference of the file's pixels as they are (yaw 0)");
+}
+
+}  // namespace
+
+ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<const Job*>& jobs, const ChartOptions& opt,
+                      const std::function<void(const std::string&)>& progress) {
+  ChartResult result;
+  std::vector<ChartRow>& rows = result.rows;
+  const std::string cmgen = opt.cmgen == "off" ? "" : findCmgen(opt.cmgen == "auto" ? "" : opt.cmgen);
+  if (opt.cmgen != "off" && cmgen.empty())
+    result.notes.push_back(opt.cmgen == "auto" ? "cmgen is not on PATH (scripts/deps --bench installs "
+                                                 "libfilament-tools): no cmgen points"
+                                               : opt.cmgen + ": not an executable: no cmgen points");
   auto has = [&](const char* m) { return std::find(opt.methods.begin(), opt.methods.end(), m) != opt.methods.end(); };
   for (const Job* job : jobs) {
     EquirectImage img;
@@ -73,6 +116,7 @@ std::vector<ChartRow> chartJobs(ClRuntime& cl, const JobFile&, const std::vector
       if (has("auto")) add(base, "auto", base.method == "fis" ? base.samples : 6 * base.quadrature_face_size *
                                                                                 base.quadrature_face_size);
     }
+    if (!cmgen.empty()) chartCmgen(cmgen, *job, img, n0, fs::path(file.output_dir) / "chart_cmgen", opt, result, progress);
     if (job->irradiance) {
       if (progress) progress(job->name + ": irradiance");
       const auto t0 = std::chrono::steady_clock::now();
@@ -90,10 +134,11 @@ std::vector<ChartRow> chartJobs(ClRuntime& cl, const JobFile&, const std::vector
       rows.push_back({job->name, "irradiance", 6 * 32 * 32, -1, 1.0, secs, e.rel_rmse, e.max_rel_error});
     }
   }
-  return rows;
+  return result;
 }
 
-std::vector<std::string> writeChart(const std::string& dir, const std::vector<ChartRow>& rows, double target) {
+std::vector<std::string> writeChart(const std::string& dir, const ChartResult& chart, double target) {
+  const std::vector<ChartRow>& rows = chart.rows;
   fs::create_directories(dir);
   std::ostringstream csv;
   csv << "map,method,samples,level,alpha,seconds,rel_rmse,max_rel_error\n";
@@ -106,13 +151,14 @@ std::vector<std::string> writeChart(const std::string& dir, const std::vector<Ch
   // The SVG: x = log10 seconds, y = log10 relRMSE; one polyline per (map, method, level), auto points as circles.
   const double W = 900, H = 600, L = 70, R = 20, T = 30, B = 60;
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  auto finite = [](double v) { return std::isfinite(v) ? v : 1e3; };  // a non-finite error plots at the top
   for (const ChartRow& r : rows) {
-    const double x = std::log10(std::max(r.seconds, 1e-5)), y = std::log10(std::max(r.rel_rmse, 1e-6));
+    const double x = std::log10(std::max(r.seconds, 1e-5)), y = std::log10(std::max(finite(r.rel_rmse), 1e-6));
     x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   }
   y0 = std::min(y0, std::log10(target)) - 0.1, y1 = std::max(y1, std::log10(target)) + 0.1, x0 -= 0.1, x1 += 0.1;
   auto px = [&](double s) { return L + (std::log10(std::max(s, 1e-5)) - x0) / (x1 - x0) * (W - L - R); };
-  auto py = [&](double e) { return T + (y1 - std::log10(std::max(e, 1e-6))) / (y1 - y0) * (H - T - B); };
+  auto py = [&](double e) { return T + (y1 - std::log10(std::max(finite(e), 1e-6))) / (y1 - y0) * (H - T - B); };
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' "
       << "font-size='11'>\n<rect width='100%' height='100%' fill='white'/>\n";
@@ -152,8 +198,13 @@ std::vector<std::string> writeChart(const std::string& dir, const std::vector<Ch
       svg << "<circle cx='" << px(r.seconds) << "' cy='" << py(r.rel_rmse) << "' r='4' fill='"
           << (r.method == "auto" ? "black" : "none") << "' stroke='black'><title>" << r.map << " " << r.method
           << " L" << r.level << "</title></circle>\n";
+  for (const ChartRow& r : rows)
+    if (r.method == "cmgen")
+      svg << "<rect x='" << px(r.seconds) - 4 << "' y='" << py(r.rel_rmse) - 4 << "' width='8' height='8' fill='none' "
+          << "stroke='#d62728' stroke-width='1.5'><title>" << r.map << " cmgen L" << r.level << " (alpha " << r.alpha
+          << ")</title></rect>\n";
   svg << "<text x='" << L + 10 << "' y='" << T + 15 << "'>solid: FIS over draw counts; dashed: quadrature over pyramid "
-      << "levels; dots: the auto rule; rings: irradiance</text>\n</svg>\n";
+      << "levels; dots: the auto rule; rings: irradiance; red squares: cmgen (whole run / its levels)</text>\n</svg>\n";
   const std::string svgPath = (fs::path(dir) / "speed_accuracy.svg").string();
   writeTextAtomically(svgPath, svg.str());
 
@@ -167,7 +218,16 @@ std::vector<std::string> writeChart(const std::string& dir, const std::vector<Ch
     html << "<tr><td>" << r.map << "</td><td>" << r.method << "</td><td>" << r.samples << "</td><td>" << r.level
          << "</td><td>" << r.alpha << "</td><td>" << r.seconds << "</td><td>" << r.rel_rmse << "</td><td>"
          << r.max_rel_error << "</td></tr>";
-  html << "</table></body></html>\n";
+  html << "</table>";
+  if (!chart.notes.empty()) {
+    html << "<h2>Notes</h2><ul>";
+    for (const std::string& n : chart.notes) html << "<li>" << n << "</li>";
+    html << "</ul>";
+  }
+  html << "<p>Time: envbake's rows are the device time of one level (kernel and read-back); cmgen's are its whole "
+          "run's wall time (read, prefilter, write) divided by its level count. Error: luminance relRMSE and worst "
+          "texel (relative to max(Y, 1% of the mean)) against the brute-force CPU reference on a fixed subset of "
+          "texels covering face centres, edges and corners (CONVENTIONS.md).</p></body></html>\n";
   const std::string htmlPath = (fs::path(dir) / "index.html").string();
   writeTextAtomically(htmlPath, html.str());
   return {csvPath, svgPath, htmlPath};

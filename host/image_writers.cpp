@@ -2,7 +2,9 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <stdexcept>
 
 #include "atomic_file.h"
@@ -50,11 +52,25 @@ void writeRadianceHdr(const std::string& path, int width, int height, const floa
                                ": Radiance RGBE takes finite values >= 0 (internal error)");
     }
   }
+  std::vector<float> rounded(rgb, rgb + n);
+  for (size_t t = 0; t < n; t += 3) rgbeRound(&rounded[t]);
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::FLOAT);
   spec.attribute("oiio:ColorSpace", "Linear");
   spec.attribute("Software", "envbake");
   spec.attribute("DateTime", "");  // no capture date: a re-bake is byte-identical
-  writeWith(path, "hdr", spec, OIIO::TypeDesc::FLOAT, rgb);
+  writeWith(path, "hdr", spec, OIIO::TypeDesc::FLOAT, rounded.data());
+}
+
+void rgbeRound(float rgb[3]) {
+  const float m = std::max({rgb[0], rgb[1], rgb[2]});
+  if (!(m >= 1e-32f)) {  // RGBE's zero
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    return;
+  }
+  int e = 0;
+  std::frexp(m, &e);
+  const double step = std::ldexp(1.0, e - 8);
+  for (int c = 0; c < 3; ++c) rgb[c] = float(std::floor(rgb[c] / step + 0.5) * step);
 }
 
 }  // namespace envbake

@@ -18,7 +18,13 @@ namespace envbake {
 // naming the file on failure.
 void writePngRgba8(const std::string& path, int width, int height, const uint8_t* rgba);
 
-// Writes width x height linear RGB floats (row 0 at the top) as Radiance RGBE (.hdr). Throws std::runtime_error
+// The value Radiance RGBE stores for a texel, rounded to the nearest step of its shared exponent: with 2^(e-1) <=
+// max channel < 2^e, every channel becomes a multiple of 2^(e-8). (OpenImageIO's RGBE writer truncates, which is
+// biased low by up to one step, 0.78% of the max channel; writeRadianceHdr hands it values already on the grid.)
+void rgbeRound(float rgb[3]);
+
+// Writes width x height linear RGB floats (row 0 at the top) as Radiance RGBE (.hdr), each texel rounded by
+// rgbeRound. Throws std::runtime_error
 // naming the file and the texel when a value is not finite or negative, and naming the file on any I/O failure.
 void writeRadianceHdr(const std::string& path, int width, int height, const float* rgb);
 

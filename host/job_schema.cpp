@@ -315,6 +315,11 @@ void readFormats(Reader& r, const YAML::Node& n, const std::string& key, std::ve
       if (of.preset == "custom" && !(f["range"] && f["gamma"]))
         r.error(f, k + ".preset", "custom needs range (a number or auto) and gamma");
     }
+    for (size_t j = 0; j < out.size(); ++j)
+      if (out[j].format == of.format && out[j].layout == of.layout)
+        r.error(f, k, "writes the same files as " + key + "[" + std::to_string(j) + "] (" + of.format + ", layout " +
+                          of.layout + "): one file name per format and layout, so keep one of them or give it "
+                          "another layout");
     out.push_back(of);
   }
 }

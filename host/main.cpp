@@ -1,7 +1,8 @@
 // envbake: bakes HDR environment maps into image-based-lighting assets. See README.md.
 //
 // Exit codes: 0 every job succeeded; 1 some job failed (the others still ran); 2 the job file or the command
-// line is invalid (nothing was baked).
+// line is invalid (nothing was baked). verify: 0 every check met its target, 1 some did not (or a file is missing or
+// not finite), 2 no readable manifest.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -27,6 +28,7 @@
 #include "map_loader.h"
 #include "map_stats.h"
 #include "opencl_runtime.h"
+#include "verify.h"
 
 using namespace envbake;
 
@@ -42,7 +44,7 @@ uint64_t nameHash(const std::string& s) {
 }
 
 int cmdChart(const std::string& jobFile, const std::string& device, const std::string& samples,
-             const std::string& methods, const std::string& outDir, int texels) {
+             const std::string& methods, const std::string& outDir, int texels, const std::string& cmgen) {
   ParsedJobFile parsed = parseJobFile(jobFile);
   if (!parsed.ok()) {
     for (auto& e : parsed.errors) std::cerr << "envbake: " << e.str() << "\n";
@@ -50,6 +52,7 @@ int cmdChart(const std::string& jobFile, const std::string& device, const std::s
   }
   ChartOptions opt;
   opt.texels = texels;
+  opt.cmgen = cmgen;
   auto split = [](const std::string& s) {
     std::vector<std::string> out;
     std::stringstream ss(s);
@@ -82,15 +85,60 @@ int cmdChart(const std::string& jobFile, const std::string& device, const std::s
     std::vector<const Job*> jobs;
     for (auto& j : parsed.file.jobs)
       if (j.specular) jobs.push_back(&j);
-    const auto rows = chartJobs(cl, parsed.file, jobs, opt, [](const std::string& s) { std::cerr << "envbake: chart: " << s << "\n"; });
+    const ChartResult chart =
+        chartJobs(cl, parsed.file, jobs, opt, [](const std::string& s) { std::cerr << "envbake: chart: " << s << "\n"; });
+    for (const std::string& n : chart.notes) std::cerr << "envbake: chart: note: " << n << "\n";
     const double target = jobs.empty() ? 0.01 : jobs.front()->specular_settings.error_target;
-    for (const std::string& p : writeChart(outDir.empty() ? parsed.file.output_dir + "/chart" : outDir, rows, target))
+    for (const std::string& p : writeChart(outDir.empty() ? parsed.file.output_dir + "/chart" : outDir, chart, target))
       std::cout << p << "\n";
     return kExitOk;
   } catch (const std::exception& e) {
     std::cerr << "envbake: chart: " << e.what() << "\n";
     return kExitJobFailed;
   }
+}
+
+int cmdVerify(const std::vector<std::string>& dirs, const VerifyOptions& opt, bool quiet) {
+  int worst = kExitOk;
+  for (const std::string& d : dirs) {
+    try {
+      const VerifyReport r = verifyBake(d, opt, [&](const std::string& s) {
+        if (!quiet) std::cerr << "envbake: verify: " << s << "\n";
+      });
+      std::cout << "verify " << r.job_dir << "\n";
+      std::cout << std::left << std::setw(11) << "product" << std::setw(6) << "level" << std::setw(46) << "files"
+                << std::setw(8) << "texels" << std::setw(9) << "measure" << std::setw(11) << "error" << std::setw(11)
+                << "worst" << std::setw(18) << "worst at" << std::setw(11) << "target" << "result\n";
+      auto num = [](double v) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.3g", v);
+        return std::string(b);
+      };
+      for (const VerifyCheck& c : r.checks) {
+        const bool relative = c.measure == "relRMSE";
+        auto show = [&](double v) { return relative ? num(100 * v) + "%" : num(v); };
+        std::cout << std::left << std::setw(11) << c.product << std::setw(6)
+                  << (c.level >= 0 ? std::to_string(c.level) : std::string("-")) << std::setw(46) << c.files
+                  << std::setw(8) << c.compared << std::setw(9) << c.measure << std::setw(11) << show(c.error)
+                  << std::setw(11) << show(c.worst) << std::setw(18) << c.worst_at << std::setw(11) << show(c.target)
+                  << (c.pass ? "ok" : "MISSED") << (c.note.empty() ? "" : "  (" + c.note + ")") << "\n";
+      }
+      for (const std::string& p : r.problems) std::cout << "problem: " << p << "\n";
+      for (const std::string& n : r.notes) std::cout << "note: " << n << "\n";
+      size_t missed = 0;
+      for (const VerifyCheck& c : r.checks) missed += !c.pass;
+      std::cout << (r.ok() ? "ok" : "FAILED") << ": " << r.checks.size() - missed << " of " << r.checks.size()
+                << " checks met their target, " << r.problems.size() << " problem(s)\n";
+      if (!r.ok()) worst = std::max(worst, kExitJobFailed);
+    } catch (const VerifyError& e) {
+      std::cerr << "envbake: verify: " << e.what() << "\n";
+      worst = kExitInvalid;
+    } catch (const std::exception& e) {
+      std::cerr << "envbake: verify: " << d << ": " << e.what() << "\n";
+      worst = std::max(worst, kExitJobFailed);
+    }
+  }
+  return worst;
 }
 
 int cmdCheck(const std::string& jobFile) {
@@ -112,6 +160,7 @@ struct BakeOptions {
   bool quiet = false, force = false, verbose = false;
   std::string shard;  // "I/N"
   int jobs = 1;       // host threads: jobs whose files are written while the next one uses the device
+  std::string preview = "on";
 };
 
 int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
@@ -158,6 +207,8 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
   if (!quiet)
     std::cerr << "envbake: device " << cl->info().name << " (" << cl->info().platform << ", " << cl->info().type
               << ")\n";
+  BakeRunOptions run;
+  run.preview = opt.preview == "on";
   int failed = 0;
   std::vector<JobResult> results(jobs.size());
   std::mutex printMutex;
@@ -185,14 +236,14 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
       };
       std::string why;
       JobResult r;
-      if (!opt.force && upToDate(parsed.file, *j, why)) {
+      if (!opt.force && upToDate(parsed.file, *j, why, run)) {
         r.name = j->name;
         r.ok = r.skipped = true;
         r.reason = why;
         r.output_dir = (std::filesystem::path(parsed.file.output_dir) / j->name).string();
         progress(j->name, "skipped (" + why + ")");
       } else {
-        r = bakeJob(*cl, parsed.file, *j, progress);
+        r = bakeJob(*cl, parsed.file, *j, progress, run);
         r.reason = opt.force ? "--force" : why;
       }
       if (!r.ok) say("envbake: job " + r.name + " failed: " + r.error);
@@ -301,6 +352,9 @@ int main(int argc, char** argv) {
   bake->add_option("--shard", opt.shard, "I/N: bake only the I-th of N stable slices of the jobs (by name)");
   bake->add_option("--jobs", opt.jobs, "host threads: while one job uses the device, others load and write files")
       ->check(CLI::Range(1, 64));
+  bake->add_option("--preview", opt.preview, "on | off: write each job's preview.png (tone-mapped levels and spheres "
+                                             "shaded with the baked maps; default on)")
+      ->check(CLI::IsMember({"on", "off"}));
   std::string chartSamples, chartMethods, chartOut;
   int chartTexels = 1500;
   auto* chart = app.add_subcommand("chart", "Chart speed against accuracy: every method and draw count per level, "
@@ -311,6 +365,22 @@ int main(int argc, char** argv) {
   chart->add_option("--out", chartOut, "output folder (default <output_dir>/chart)");
   chart->add_option("--texels", chartTexels, "reference texels per level above face 16 (default 1500)");
   chart->add_option("--device", opt.device, "OpenCL device");
+  std::string chartCmgen = "auto";
+  chart->add_option("--cmgen", chartCmgen, "auto (cmgen on PATH, if any) | off | PATH: Filament's cmgen, run on each "
+                                           "file input in the same run, its levels measured the same way");
+  std::vector<std::string> verifyDirs;
+  VerifyOptions verifyOpt;
+  auto* verify = app.add_subcommand(
+      "verify", "Check a finished bake against the CPU reference from its files alone: every product's level on a "
+                "fixed subset of texels (face centres, edges, corners); exit 1 when a level misses the manifest's "
+                "error target or a file is missing or not finite, 2 when there is no readable manifest");
+  verify->add_option("JOBDIR", verifyDirs, "a job's output folder, e.g. out/demo (or its manifest.json); repeatable")
+      ->required();
+  verify->add_option("--texels", verifyOpt.texels, "reference texels per level above face 16 (default 600)")
+      ->check(CLI::Range(16, 1000000));
+  verify->add_option("--input", verifyOpt.input, "the input map's path, when it moved since the bake");
+  verify->add_option("--device", verifyOpt.device, "OpenCL device, used only to regenerate a procedural input");
+  verify->add_flag("-q,--quiet", opt.quiet, "no progress lines");
   auto* check = app.add_subcommand("check", "Validate a job file and exit (0 valid, 2 invalid); bakes nothing");
   check->add_option("JOBFILE", jobFile, "the job file")->required();
 
@@ -327,7 +397,8 @@ int main(int argc, char** argv) {
   }
   if (*bake) return cmdBake(jobFile, opt);
   if (*check) return cmdCheck(jobFile);
-  if (*chart) return cmdChart(jobFile, opt.device, chartSamples, chartMethods, chartOut, chartTexels);
+  if (*verify) return cmdVerify(verifyDirs, verifyOpt, opt.quiet);
+  if (*chart) return cmdChart(jobFile, opt.device, chartSamples, chartMethods, chartOut, chartTexels, chartCmgen);
   if (*info) return cmdInfo(mapPath);
   return cmdDevices();
 }

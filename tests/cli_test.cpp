@@ -93,7 +93,7 @@ TEST(Cli, AFailingJobDoesNotStopTheBatch) {
   EXPECT_FALSE(fs::exists(d / "baked" / "first" / "manifest.json"));
   ASSERT_TRUE(fs::exists(d / "baked" / "second" / "manifest.json")) << r.output;
   const json m = manifest(d / "baked" / "second" / "manifest.json");
-  EXPECT_EQ(m["files"].size(), 16u);  // 6 specular faces, 6 irradiance faces, sh9.txt, the DFG LUT twice, glTF
+  EXPECT_EQ(m["files"].size(), 17u);  // 6 specular faces, 6 irradiance faces, sh9.txt, the DFG LUT twice, glTF, preview
   for (auto& f : m["files"]) EXPECT_TRUE(fs::exists(d / "baked" / "second" / f["path"].get<std::string>()));
 }
 
@@ -113,7 +113,7 @@ TEST(Cli, SunAboveHalfMaxIsClampedAndWarnedNeverInf) {
   float maxHalf = 0, maxFloat = 0;
   for (auto [job, maxv] : {std::pair{"sun", &maxHalf}, {"sunfloat", &maxFloat}}) {
     const json jm = manifest(d / job / "manifest.json");
-    ASSERT_EQ(jm["files"].size(), 22u);  // cube 16: levels 16 and 8, irradiance, the DFG LUT, glTF
+    ASSERT_EQ(jm["files"].size(), 23u);  // cube 16: levels 16 and 8, irradiance, the DFG LUT, glTF, preview
     for (auto& f : jm["files"]) {
       if (f["product"] != "specular") continue;
       auto in = OIIO::ImageInput::open((d / job / f["path"].get<std::string>()).string());
@@ -169,7 +169,11 @@ TEST(Cli, ManifestHasWhatTheConventionsAsk) {
     EXPECT_FALSE(l["error"]["basis"].get<std::string>().empty());
   }
   EXPECT_TRUE(m["products"]["specular"]["bright_texels"].contains("count"));
-  ASSERT_EQ(m["files"].size(), 28u);  // 3 levels x 6 faces, 6 irradiance faces and sh9.txt, the DFG LUT, glTF
+  ASSERT_EQ(m["files"].size(), 29u);  // 3 levels x 6 faces, 6 irradiance faces and sh9.txt, the DFG LUT, glTF, preview
+  const json& pv = m["files"][28];
+  EXPECT_EQ(pv["path"], "preview.png");
+  EXPECT_EQ(pv["width"], 824);
+  EXPECT_GT(pv["exposure"].get<double>(), 0.0);
   EXPECT_EQ(m["files"][18]["path"], "irradiance/px.exr");
   EXPECT_EQ(m["files"][24]["path"], "irradiance/sh9.txt");
   EXPECT_EQ(m["files"][25]["path"], "dfg/dfg.exr");
@@ -209,6 +213,31 @@ TEST(Cli, ManifestHasWhatTheConventionsAsk) {
   }
   EXPECT_TRUE(m["timings_ms"].contains("specular"));
   EXPECT_TRUE(m["warnings"].is_array());
+}
+
+TEST(Cli, PreviewOffSkipsThePreviewAndABakeWithItMakesOne) {
+  const fs::path d = scratch("preview");
+  write(d / "job.yaml", "output_dir: out\njobs:\n  - {name: p, input: {procedural: sky, width: 128}, cube_size: 8, "
+                        "dfg: false}\n");
+  CommandResult r = envbake("bake -q --preview off " + (d / "job.yaml").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out" / "p" / "preview.png"));
+  r = envbake("bake --preview off " + (d / "job.yaml").string());
+  EXPECT_NE(r.output.find("skipped"), std::string::npos) << r.output;
+  r = envbake("bake " + (d / "job.yaml").string());  // the preview is wanted now: the job runs again
+  EXPECT_NE(r.output.find("no preview.png yet"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(d / "out" / "p" / "preview.png"));
+  EXPECT_EQ(envbake("bake --preview maybe " + (d / "job.yaml").string()).code, 2);
+}
+
+TEST(Cli, TwoFormatsThatWriteTheSameFilesAreRejected) {
+  const fs::path d = scratch("sameformat");
+  write(d / "job.yaml", "jobs:\n  - name: a\n    input: {procedural: sky}\n    formats:\n"
+                        "      - {format: png, preset: karis}\n      - {format: png, encoding: rgbd}\n");
+  const CommandResult r = envbake("check " + (d / "job.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("jobs[0].formats[1]: writes the same files as jobs[0].formats[0]"), std::string::npos)
+      << r.output;
 }
 
 TEST(Cli, InfoAndDevices) {

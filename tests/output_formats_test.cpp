@@ -130,7 +130,7 @@ TEST(OutputFormats, HalfExrOfTheSunMapHoldsNoInfAndRgbmClipsAreReported) {
       ++exrFiles;
       for (float v : readFloat(d / "s" / f["path"].get<std::string>(), 3)) ASSERT_TRUE(std::isfinite(v)) << f["path"];
     }
-    if (f["format"] == "png") clipped += f["clipped_texels"].get<size_t>();
+    if (f["format"] == "png" && f["product"] != "preview") clipped += f["clipped_texels"].get<size_t>();
   }
   EXPECT_EQ(exrFiles, 12u);
   EXPECT_GT(clipped, 0u);  // the sun is far above three.js's range 7

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
+#include <unordered_map>
 
 #include "conventions.h"
 
@@ -90,6 +92,77 @@ ReferenceCube resampleEquirectToCube(const EquirectImage& src, int n, int baseDe
         const double omega = cubeTexelSolidAngle(i, j, n);
         for (int ch = 0; ch < 3; ++ch) out.rgb[t * 3 + ch] /= omega;
       }
+  return out;
+}
+
+std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, int n, int s,
+                                                     const std::vector<TexelId>& texels) {
+  const int w = img.width, h = img.height;
+  double energy = 0;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const float* L = img.at(i, j);
+      energy += luminance(L[0], L[1], L[2]) * equirectRowSolidAngle(j, w, h);
+    }
+  const double threshold = 16.0 * energy / (4.0 * kPi);
+  // The capped part of texel (i, j) is scale(i, j) * L.
+  auto scale = [&](const float* L) {
+    const double y = luminance(L[0], L[1], L[2]);
+    return y > threshold && threshold > 0 ? threshold / y : 1.0;
+  };
+
+  // The excess, split exactly, into the cube texels that are asked for.
+  std::unordered_map<size_t, size_t> wanted;  // cube texel index -> position in texels
+  for (size_t k = 0; k < texels.size(); ++k)
+    wanted[(size_t(texels[k].face) * n + texels[k].j) * n + texels[k].i] = k;
+  std::vector<std::array<double, 3>> excess(texels.size(), {0, 0, 0});
+  constexpr int kPieces = 64;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const float* L = img.at(i, j);
+      const double keep = scale(L);
+      if (keep >= 1.0) continue;
+      const double z0 = std::cos(kPi * j / h), z1 = std::cos(kPi * (j + 1) / h);
+      const double area = (2.0 * kPi / w) * (z0 - z1) / (kPieces * kPieces);
+      for (int q = 0; q < kPieces; ++q) {
+        const double z = z0 + (z1 - z0) * (q + 0.5) / kPieces, r = std::sqrt(std::max(0.0, 1.0 - z * z));
+        for (int p = 0; p < kPieces; ++p) {
+          const double phi = 2.0 * kPi * (i + (p + 0.5) / kPieces) / w - kPi;
+          const FaceCoord fc = directionToFace(rotateY({r * std::cos(phi), z, r * std::sin(phi)}, img.yaw_deg));
+          const int ci = std::clamp(int(std::floor((fc.a + 1.0) * 0.5 * n)), 0, n - 1);
+          const int cj = std::clamp(int(std::floor((fc.b + 1.0) * 0.5 * n)), 0, n - 1);
+          const auto it = wanted.find((size_t(fc.face) * n + cj) * n + ci);
+          if (it == wanted.end()) continue;
+          for (int c = 0; c < 3; ++c) excess[it->second][c] += (1.0 - keep) * L[c] * area;
+        }
+      }
+    }
+
+  std::vector<std::array<double, 3>> out(texels.size());
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned th = 0; th < threads; ++th)
+    pool.emplace_back([&, th] {
+      for (size_t k = th; k < texels.size(); k += threads) {
+        const TexelId& x = texels[k];
+        double acc[3] = {0, 0, 0}, wsum = 0;
+        for (int q = 0; q < s; ++q)
+          for (int p = 0; p < s; ++p) {
+            const double a = 2.0 * (x.i + (p + 0.5) / s) / n - 1.0, b = 2.0 * (x.j + (q + 0.5) / s) / n - 1.0;
+            const double wt = std::pow(1.0 + a * a + b * b, -1.5);
+            const UV uv = directionToEquirect(rotateY(normalize(cubeDirection(x.face, a, b)), -img.yaw_deg));
+            const int i = std::min(int(uv.u * w), w - 1);
+            const int j = std::min(int(uv.v * h), h - 1);
+            const float* px = img.at(i, j);
+            const double keep = scale(px);
+            for (int c = 0; c < 3; ++c) acc[c] += wt * keep * px[c];
+            wsum += wt;
+          }
+        const double omega = cubeTexelSolidAngle(x.i, x.j, n);
+        for (int c = 0; c < 3; ++c) out[k][c] = acc[c] / wsum + excess[k][c] / omega;
+      }
+    });
+  for (auto& t : pool) t.join();
   return out;
 }
 

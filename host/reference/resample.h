@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "equirect_image.h"
+#include "reference/specular.h"
 
 namespace envbake::reference {
 
@@ -23,5 +24,16 @@ struct ReferenceCube {
 };
 
 ReferenceCube resampleEquirectToCube(const EquirectImage& src, int faceSize, int maxDepth = 8, int extraDepth = 8);
+
+// The same box filter on a subset of a face-size n cube's texels, for large sizes. The source is split as the bake
+// splits it (host/bright_texels.h): texels brighter than 16 x the mean luminance keep 16 x the mean (same colour)
+// and give the rest, their excess, to an exact pass. The capped source is point-sampled, s x s stratified points per
+// cube texel, each looking up the source texel it falls in (after the image's yaw) and weighted by the solid-angle
+// density 1 / (1 + a^2 + b^2)^(3/2): its error is about 1 / (s * 8) of a texel edge's share of a contrast of at
+// most 16. Each bright texel's excess is split into 64 x 64 pieces of equal solid angle (equal steps in phi and
+// cos theta), each credited whole to the cube texel its centre falls in, and divided by that texel's exact solid
+// angle: a sun keeps its energy and its place to a 64th of a source texel.
+std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& src, int n, int s,
+                                                     const std::vector<TexelId>& texels);
 
 }  // namespace envbake::reference

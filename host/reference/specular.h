@@ -52,6 +52,10 @@ std::vector<TexelId> texelSubset(int n, size_t subset, int allBelow = 16);
 // relative RMSE, and the worst texel relative to max(Y_true, 1% of the mean Y_true).
 struct TexelErrors {
   double rel_rmse = 0, max_rel_error = 0;
+  size_t worst = 0;        // index into texels of the worst texel (by max_rel_error)
+  double mean_truth = 0;   // mean Y_true over the texels
+  double max_abs_error = 0;  // max |Y_baked - Y_true|, for black maps, where relative errors say nothing
+  size_t nonfinite = 0;    // baked texels that are NaN or Inf (their error counts as infinite)
 };
 TexelErrors compareTexels(const CubeMap& baked, const std::vector<TexelId>& texels,
                           const std::vector<std::array<double, 3>>& truth);

@@ -1,0 +1,136 @@
+// envbake verify (host/verify.cpp): a fresh bake passes every check in every format; a tampered level, a missing
+// file, a non-finite texel and a changed input each fail, naming what is wrong; the CLI's exit codes.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "test_support.h"
+#include "verify.h"
+
+using namespace envbake;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& args) {
+  const int rc = std::system((std::string(ENVBAKE_EXE) + " " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// Multiplies every value of an image file by k (or sets texel 0 to NaN), keeping its format.
+void tamper(const fs::path& p, float k, bool nan = false) {
+  auto in = OIIO::ImageInput::open(p.string());
+  ASSERT_TRUE(in) << p;
+  OIIO::ImageSpec spec = in->spec();
+  std::vector<float> px(size_t(spec.width) * spec.height * spec.nchannels);
+  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
+  in->close();
+  for (float& v : px) v *= k;
+  if (nan) px[0] = NAN;
+  auto out = OIIO::ImageOutput::create(p.string());
+  ASSERT_TRUE(out && out->open(p.string(), spec));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
+  out->close();
+}
+
+// A 512 x 256 copy of a real map with a sun, baked into a 32 cube in four formats with every product.
+fs::path bakeSmall(const std::string& name) {
+  const fs::path d = test::scratchFolder("verify_" + name);
+  std::ofstream(d / "job.yaml")
+      << "output_dir: .\njobs:\n  - name: v\n    input: " ENVBAKE_SHARED_DIR "/hdri/pedestrian_overpass_1k.hdr\n"
+         "    cube_size: 32\n    cdf: {width: 128, alias: true}\n    formats:\n"
+         "      - {format: exr, pixel: half}\n"
+         "      - {format: exr, pixel: float, layout: strip}\n"
+         "      - {format: png, preset: filament}\n"
+         "      - {format: hdr}\n";
+  EXPECT_EQ(run("bake -q " + (d / "job.yaml").string()), 0);
+  return d / "v";
+}
+
+}  // namespace
+
+TEST(Verify, AFreshBakeMeetsEveryTargetInEveryFormat) {
+  const fs::path job = bakeSmall("fresh");
+  VerifyOptions opt;
+  opt.texels = 300;
+  const VerifyReport r = verifyBake(job.string(), opt);
+  EXPECT_TRUE(r.problems.empty()) << r.problems.front();
+  size_t specular = 0;
+  double worst = 0;
+  for (const VerifyCheck& c : r.checks) {
+    EXPECT_TRUE(c.pass) << c.product << " " << c.level << " " << c.files << ": " << c.error << " > " << c.target << " " << c.note;
+    if (c.product == "specular") ++specular, worst = std::max(worst, c.error);
+  }
+  // 3 levels (32, 16, 8) x 4 formats; plus irradiance x 4, SH9, DFG x 2, CDF x 4.
+  EXPECT_EQ(specular, 3u * 4u);
+  EXPECT_EQ(r.checks.size(), 12u + 4u + 1u + 2u + 4u);
+  std::printf("[ measured ] verify of pedestrian_overpass at cube 32: %zu checks pass, worst specular relRMSE %.3f%%\n",
+              r.checks.size(), 100 * worst);
+  EXPECT_TRUE(r.ok());
+}
+
+TEST(Verify, ATamperedLevelMissesItsTargetAndNamesTheLevelAndFile) {
+  const fs::path job = bakeSmall("tampered");
+  tamper(job / "specular" / "m2_pz.exr", 1.3f);
+  VerifyOptions opt;
+  opt.texels = 300;
+  const VerifyReport r = verifyBake(job.string(), opt);
+  EXPECT_FALSE(r.ok());
+  for (const VerifyCheck& c : r.checks) {
+    const bool hit = c.product == "specular" && c.level == 2 && c.files == "specular/m2_{face}.exr (half)";
+    EXPECT_EQ(c.pass, !hit) << c.product << " " << c.level << " " << c.files << ": " << c.error;
+    if (hit) {
+      EXPECT_GT(c.error, 0.03);
+      EXPECT_EQ(c.worst_at.substr(0, 2), "+Z");
+    }
+  }
+  EXPECT_EQ(run("verify -q " + job.string()), 1);
+}
+
+TEST(Verify, AMissingFileOrANonFiniteTexelIsAProblem) {
+  const fs::path job = bakeSmall("broken");
+  fs::remove(job / "specular" / "m1_nx.hdr");
+  tamper(job / "irradiance" / "px.exr", 1.0f, true);
+  VerifyOptions opt;
+  opt.texels = 100;
+  const VerifyReport r = verifyBake(job.string(), opt);
+  EXPECT_FALSE(r.ok());
+  bool missing = false, nonfinite = false;
+  for (const std::string& p : r.problems) {
+    missing |= p.find("specular/m1_nx.hdr") != std::string::npos && p.find("missing") != std::string::npos;
+    nonfinite |= p.find("irradiance/{face}.exr") != std::string::npos && p.find("non-finite") != std::string::npos;
+  }
+  EXPECT_TRUE(missing);
+  EXPECT_TRUE(nonfinite);
+}
+
+TEST(Verify, AChangedInputIsReportedAndAMovedOneIsFoundWithInput) {
+  const fs::path d = test::scratchFolder("verify_input");
+  fs::copy_file(test::sharedMap("st_fagans_interior_1k.hdr"), d / "map.hdr");
+  std::ofstream(d / "job.yaml") << "output_dir: .\njobs:\n  - {name: v, input: map.hdr, cube_size: 16, dfg: false}\n";
+  ASSERT_EQ(run("bake -q " + (d / "job.yaml").string()), 0);
+  fs::rename(d / "map.hdr", d / "moved.hdr");
+  EXPECT_EQ(run("verify -q " + (d / "v").string()), 2);  // the input is gone: nothing can be checked
+  EXPECT_EQ(run("verify -q --texels 100 --input " + (d / "moved.hdr").string() + " " + (d / "v").string()), 0);
+  // Another file in its place: not the baked input.
+  fs::copy_file(test::sharedMap("venice_sunset_1k.hdr"), d / "map.hdr");
+  const VerifyReport r = verifyBake((d / "v").string(), VerifyOptions{});
+  ASSERT_EQ(r.problems.size(), 1u);
+  EXPECT_NE(r.problems[0].find("is not the baked input"), std::string::npos) << r.problems[0];
+  EXPECT_TRUE(r.checks.empty());
+}
+
+TEST(Verify, AFolderWithoutAManifestExitsTwo) {
+  const fs::path d = test::scratchFolder("verify_empty");
+  EXPECT_EQ(run("verify " + d.string()), 2);
+  EXPECT_THROW(verifyBake(d.string(), VerifyOptions{}), VerifyError);
+  EXPECT_EQ(run("verify --help"), 0);
+}
