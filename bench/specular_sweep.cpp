@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
               argv[1], img.width, img.height, n0, count, threshold, src.bright.texels, 100 * src.bright.energy_fraction,
               src.bright.remainder_max_over_mean, src.bright.remainder_cv);
   const reference::SourceTexels ref = reference::sourceTexels(img);
-  std::vector<LevelPlan> plans = planSpecularLevels(n0, count, img.width, src.bright, s);
+  std::vector<LevelPlan> plans = planSpecularLevels(n0, count, src.pyramid_sizes.front(), src.bright, s);
   for (int k = 1; k < count; ++k) {
     const LevelPlan base = plans[k];
     const int n = base.face_size;

@@ -88,7 +88,9 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
                                  : splitBrightTexels(img, thresholdOverMean, maxBright);
   src.bright = {split.threshold, thresholdOverMean, split.energy_fraction, split.remainder_max_over_mean,
                 split.remainder_cv, split.texels.size()};
-  // 2. Level 0 and the remainder's base cube: one pass of the footprint kernel, or the input cube's box filter.
+  // 2. Level 0 and the remainder's base cube (remainderBaseSize: n0, or 32 for smaller cubes): one pass of the
+  // footprint kernel (two when the sizes differ), or the input cube's box filter.
+  const int base = remainderBaseSize(n0);
   CubeMap remainder;
   if (cube) {
     auto t0 = std::chrono::steady_clock::now();
@@ -96,13 +98,21 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
     CubeMap kept = *native;
     for (size_t t = 0; t < split.keep.size(); ++t)
       for (int c = 0; c < 3; ++c) kept.rgb[3 * t + c] *= split.keep[t];
-    remainder = downsampleCube(kept, n0);
+    // The finest size up to the base that the input's texels nest into.
+    int nb = n0;
+    while (nb * 2 <= std::min(base, native->size) && native->size % (nb * 2) == 0) nb *= 2;
+    remainder = downsampleCube(kept, nb);
     src.resample.kernel_ms = msSince(t0);
     src.resample.refine = 0;
     src.level0_method = "the input cube (" + std::to_string(native->size) + "^2 faces) box-filtered to " +
                         std::to_string(n0) + ": exact, its texels nest";
   } else {
     src.level0 = resampleToCube(cl, img, n0, split.keep, remainder, &src.resample);
+    if (base > n0) {
+      ResampleInfo fine;
+      resampleToCube(cl, img, base, split.keep, remainder, &fine);
+      src.resample.kernel_ms += fine.kernel_ms;
+    }
     src.level0_method = "exact box filter: every source texel clipped against each cube texel";
   }
   // 3. The remainder's pyramid, and everything on the device.
@@ -157,8 +167,9 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
     } else {
       const std::vector<cl_float4> table = fisTable(p.samples, p.alpha);
       cl::Buffer samples = upload(cl, table);
-      // lod = 0.5 log2(omega_s) - 0.5 log2((2 / N0)^2 m^3) + bias.
-      const double lodOffset = p.lod_bias - 0.5 * std::log2(4.0 / (double(src.n0) * src.n0));
+      // lod = 0.5 log2(omega_s) - 0.5 log2((2 / Nb)^2 m^3) + bias, Nb the pyramid's base face size.
+      const double nb = src.pyramid_sizes.front();
+      const double lodOffset = p.lod_bias - 0.5 * std::log2(4.0 / (nb * nb));
       const double brightScale = (p.alpha * p.alpha / kPi) / ggxLobeIntegral(p.alpha);
       cl::Kernel k(prog, "specular_fis");
       k.setArg(0, src.pyramid);
@@ -191,7 +202,7 @@ SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int n0,
   chain.bright = src.bright;
   chain.resample = src.resample;
   chain.pyramid_ms = src.pyramid_ms;
-  const std::vector<LevelPlan> plans = planSpecularLevels(n0, count, img.width, src.bright, s);
+  const std::vector<LevelPlan> plans = planSpecularLevels(n0, count, src.pyramid_sizes.front(), src.bright, s);
   SpecularLevel level0;
   level0.plan = plans[0];
   level0.kernel_ms = src.resample.kernel_ms;

@@ -45,7 +45,7 @@ double brightThresholdOverMean(const SpecularSettings& s) { return s.bright_thre
 
 size_t maxBrightTexels(int) { return 4096; }
 
-std::vector<LevelPlan> planSpecularLevels(int n0, int count, int, const BrightSplitSummary& bright,
+std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const BrightSplitSummary& bright,
                                           const SpecularSettings& s) {
   std::vector<LevelPlan> out;
   const double cv = bright.remainder_cv, target = s.error_target;
@@ -68,8 +68,8 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int, const BrightSp
     else
       while (draws < kMaxFisSamples && fisError(cv, p.alpha, draws) > target) draws *= 2;
     // Quadrature: the coarsest pyramid level meeting the target, not coarser than 8 (or the base).
-    int np = std::min(kMinQuadFace, n0);
-    while (np < n0 && quadError(p.alpha, np) > target) np *= 2;
+    int np = std::min(kMinQuadFace, base);
+    while (np < base && quadError(p.alpha, np) > target) np *= 2;
     const double fisCost = kFisCostPerDraw * draws, quadCost = 6.0 * np * np;
     const bool fisMeets = fisError(cv, p.alpha, draws) <= target, quadMeets = quadError(p.alpha, np) <= target;
     bool useQuad;

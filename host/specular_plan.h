@@ -40,7 +40,16 @@ struct LevelPlan {
 double brightThresholdOverMean(const SpecularSettings& s);
 size_t maxBrightTexels(int cubeSize);
 
-std::vector<LevelPlan> planSpecularLevels(int cubeSize, int levelCount, int sourceWidth,
+// The face size of the remainder's pyramid base: the level-0 face size, but not below 32. The fits above were made
+// with bases of 128 and 256; a base of the level-0 faces alone at tiny cubes is too coarse to integrate a lobe from
+// (measured by envbake verify: cube 2, level 1 was 1.4% off with 512 draws on a 4-texel base), and a 32 base costs
+// a resample of 6144 texels.
+constexpr int kMinRemainderBase = 32;
+inline int remainderBaseSize(int cubeSize) { return cubeSize > kMinRemainderBase ? cubeSize : kMinRemainderBase; }
+
+// baseSize: the face size of the remainder pyramid's base (SpecularSource::pyramid_sizes.front()), the largest
+// quadrature level there is.
+std::vector<LevelPlan> planSpecularLevels(int cubeSize, int levelCount, int baseSize,
                                           const BrightSplitSummary& bright, const SpecularSettings& s);
 
 }  // namespace envbake

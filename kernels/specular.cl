@@ -11,7 +11,7 @@
 //   draws l in the frame n = +z with 0.5 log2(omega_s), omega_s = 1 / (N pdf(l)) the solid angle a draw stands
 //   for. Each draw reads the pyramid trilinearly at lod = 0.5 log2(omega_s / omega_p) + bias, where omega_p is
 //   the exact solid-angle density of a base texel where the draw lands: (2 / N0)^2 (1 + a^2 + b^2)^(-3/2) =
-//   (2 / N0)^2 m^3 for a unit direction whose largest component is m. The ratio sum(L n.l) / sum(n.l) estimates
+//   (2 / Nb)^2 m^3 for a unit direction whose largest component is m (Nb the pyramid's base face size). The ratio sum(L n.l) / sum(n.l) estimates
 //   integral L w / integral w (pdf = D / 4).
 // - specular_quadrature: deterministic quadrature over every texel of one pyramid level, weighted by w and the
 //   texel's exact solid angle (host table), normalised by the same sum: exact for a constant map.

@@ -134,3 +134,24 @@ TEST(Verify, AFolderWithoutAManifestExitsTwo) {
   EXPECT_THROW(verifyBake(d.string(), VerifyOptions{}), VerifyError);
   EXPECT_EQ(run("verify --help"), 0);
 }
+
+// The degenerate maps verify too: black (every product 0, the CDFs uniform) and constant (every product the constant),
+// both regenerated on the device from the manifest's procedural spec; and cubes of face 1 and 2.
+TEST(Verify, BlackConstantAndTinyBakesVerify) {
+  const fs::path d = test::scratchFolder("verify_degenerate");
+  std::ofstream(d / "job.yaml")
+      << "output_dir: .\njobs:\n"
+         "  - {name: black, input: {procedural: constant, width: 64, value: [0, 0, 0]}, cube_size: 8, cdf: true}\n"
+         "  - {name: grey, input: {procedural: constant, width: 64, value: [0.5, 0.5, 0.5]}, cube_size: 8, cdf: true}\n"
+         "  - {name: one, input: {procedural: sky, width: 64}, cube_size: 1, dfg: false}\n"
+         "  - {name: two, input: {procedural: sky, width: 64}, cube_size: 2, specular: {levels: 2}, dfg: false}\n";
+  ASSERT_EQ(run("bake -q " + (d / "job.yaml").string()), 0);
+  for (const char* job : {"black", "grey", "one", "two"}) {
+    const VerifyReport r = verifyBake((d / job).string(), VerifyOptions{});
+    EXPECT_TRUE(r.problems.empty()) << job << ": " << r.problems.front();
+    for (const VerifyCheck& c : r.checks)
+      EXPECT_TRUE(c.pass) << job << " " << c.product << " " << c.level << " " << c.files << ": " << c.measure << " "
+                          << c.error << " > " << c.target << " " << c.note;
+    EXPECT_FALSE(r.checks.empty()) << job;
+  }
+}

@@ -11,6 +11,17 @@ namespace envbake::reference {
 
 namespace {
 
+// Solid-angle weighted mean luminance: the integral of Y over the sphere / 4 pi.
+double meanLuminance(const EquirectImage& src) {
+  double energy = 0;
+  for (int j = 0; j < src.height; ++j)
+    for (int i = 0; i < src.width; ++i) {
+      const float* L = src.at(i, j);
+      energy += luminance(L[0], L[1], L[2]) * equirectRowSolidAngle(j, src.width, src.height);
+    }
+  return energy / (4.0 * kPi);
+}
+
 struct Splitter {
   const EquirectImage& src;
   int n;
@@ -55,13 +66,7 @@ ReferenceCube resampleEquirectToCube(const EquirectImage& src, int n, int baseDe
   out.area.assign(size_t(6) * n * n, 0.0);
   Splitter sp{src, n, baseDepth, out};
   const int w = src.width, h = src.height;
-  double energy = 0;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const float* L = src.at(i, j);
-      energy += luminance(L[0], L[1], L[2]) * equirectRowSolidAngle(j, w, h);
-    }
-  const double meanY = energy / (4.0 * kPi);
+  const double meanY = meanLuminance(src);
   // Start from pieces well below the smallest cube texel (a third of 2/n across, at the face corners), so that
   // the corner test never sees a piece that spans a whole cube texel.
   const double smallestCubeTexel = (2.0 / n) / 3.0;
@@ -98,13 +103,7 @@ ReferenceCube resampleEquirectToCube(const EquirectImage& src, int n, int baseDe
 std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, int n, int s,
                                                      const std::vector<TexelId>& texels) {
   const int w = img.width, h = img.height;
-  double energy = 0;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const float* L = img.at(i, j);
-      energy += luminance(L[0], L[1], L[2]) * equirectRowSolidAngle(j, w, h);
-    }
-  const double threshold = 16.0 * energy / (4.0 * kPi);
+  const double threshold = 16.0 * meanLuminance(img);
   // The capped part of texel (i, j) is scale(i, j) * L.
   auto scale = [&](const float* L) {
     const double y = luminance(L[0], L[1], L[2]);
