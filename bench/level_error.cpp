@@ -4,7 +4,7 @@
 //
 //   envbake_level_error check MAP
 //       "ok WIDTHxHEIGHT yaw=DEG" when host/map_loader.h reads MAP, else "skipped: <reason>" (exit 3).
-//   envbake_level_error errors MAP [--envbake MANIFEST] [--cmgen DIR] [--subset N] [--all-below N] [--box S]
+//   envbake_level_error errors MAP [--envbake MANIFEST] [--cmgen DIR] [--subset N] [--all-below N]
 //                                  [--cmgen-yaw DEG]   (the yaw of the reference cmgen is compared with; default 0)
 //       Tab-separated lines on stdout, progress on stderr:
 //         level TOOL LEVEL FACE_SIZE ALPHA RELRMSE COMPARED NONFINITE REF_KIND REF_S   (per level and tool)
@@ -23,9 +23,8 @@
 // all. The subset depends on n alone, so both tools are compared on the same texels when their sizes agree.
 //
 // Level 0 (alpha = 0) is compared against a box filter of the source (the definition of level 0: the source,
-// piecewise constant over its texels, averaged over the cube texel's solid angle), estimated by --box (64) x 64
-// stratified points per texel weighted by the exact solid-angle density; its own sampling error is about
-// 1 / (64 * 8) of a texel edge's share, far below the level-0 errors of either tool except on the sun.
+// piecewise constant over its texels, averaged over the cube texel's solid angle), computed per listed texel by
+// reference::boxFilteredTexels, which splits the source texels that texel's boundary crosses.
 //
 // cmgen's files, levels, alphas and face mapping: host/cmgen_levels.h. It ignores OpenEXR's envmap attribute, so
 // a latlong EXR is compared with the reference in the file's own orientation (yaw 0) for cmgen.
@@ -167,7 +166,7 @@ std::vector<ToolLevel> cmgenLevels(const fs::path& dir) {
 struct Reference {
   const EquirectImage* img;
   const CubeMap* cube;  // the input cube, when the map came as one: its own texels are the source
-  int subset, allBelow, boxS;
+  int subset, allBelow;
   std::map<double, reference::SourceTexels> src;  // by yaw
   std::map<std::tuple<int, double, double>, std::vector<std::array<double, 3>>> cache;  // (n, alpha, yaw)
   double seconds = 0;
@@ -175,7 +174,7 @@ struct Reference {
   std::vector<std::array<double, 3>> boxAt(double yaw, int n, const std::vector<TexelId>& texels) const {
     EquirectImage view = *img;  // a shallow change of yaw would do; the copy is small next to the reference's work
     view.yaw_deg = yaw;
-    return reference::boxFilteredTexels(view, n, boxS, texels);
+    return reference::boxFilteredTexels(view, n, texels);
   }
 
   const std::vector<std::array<double, 3>>& get(int n, double alpha, double yaw, double& secs) {
@@ -350,7 +349,7 @@ int cmdOrient(const fs::path& manifest, const fs::path& cmdir) {
 }
 
 int cmdErrors(const std::string& mapPath, const std::optional<fs::path>& manifest, const std::optional<fs::path>& cmdir,
-              int subset, int allBelow, int boxS, std::optional<double> cmgenYaw) {
+              int subset, int allBelow, std::optional<double> cmgenYaw) {
   LoadedMap map;
   try {
     map = loadMap(mapPath);
@@ -363,7 +362,7 @@ int cmdErrors(const std::string& mapPath, const std::optional<fs::path>& manifes
   if (manifest) eb = envbakeLevels(*manifest, notes);
   if (cmdir) cm = cmgenLevels(*cmdir);
   if (cmdir && cm.empty()) notes.push_back("no cmgen levels in " + cmdir->string());
-  Reference ref{&map.image, &map.cube, subset, allBelow, boxS, {}, {}, 0};
+  Reference ref{&map.image, &map.cube, subset, allBelow, {}, {}, 0};
   const double yaw = map.image.yaw_deg;
   // cmgen reads the pixels as a plain equirect: its environment is the file's own orientation.
   const double cmYaw = cmgenYaw.value_or(0.0);
@@ -403,7 +402,7 @@ int cmdErrors(const std::string& mapPath, const std::optional<fs::path>& manifes
   std::fprintf(stderr,
                "usage: envbake_level_error check MAP\n"
                "       envbake_level_error errors MAP [--envbake MANIFEST] [--cmgen DIR] [--subset N] "
-               "[--all-below N] [--box S] [--cmgen-yaw DEG]\n"
+               "[--all-below N] [--cmgen-yaw DEG]\n"
                "       envbake_level_error orient MANIFEST CMGEN_DIR\n");
   std::exit(2);
 }
@@ -419,7 +418,7 @@ int main(int argc, char** argv) {
     if (a[0] == "errors" && a.size() >= 2) {
       std::optional<fs::path> manifest, cmdir;
       std::optional<double> cmgenYaw;
-      int subset = 1500, allBelow = 16, boxS = 64;
+      int subset = 1500, allBelow = 16;
       for (size_t k = 2; k < a.size(); ++k) {
         if (k + 1 >= a.size()) usage();
         const std::string& v = a[k + 1];
@@ -427,12 +426,11 @@ int main(int argc, char** argv) {
         else if (a[k] == "--cmgen") cmdir = v;
         else if (a[k] == "--subset") subset = std::stoi(v);
         else if (a[k] == "--all-below") allBelow = std::stoi(v);
-        else if (a[k] == "--box") boxS = std::stoi(v);
         else if (a[k] == "--cmgen-yaw") cmgenYaw = std::stod(v);
         else usage();
         ++k;
       }
-      return cmdErrors(a[1], manifest, cmdir, subset, allBelow, boxS, cmgenYaw);
+      return cmdErrors(a[1], manifest, cmdir, subset, allBelow, cmgenYaw);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "envbake_level_error: %s\n", e.what());

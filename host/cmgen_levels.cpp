@@ -127,12 +127,12 @@ CmgenRun runCmgen(const std::string& exe, const std::string& mapPath, int faceSi
   int status = 0;
   waitpid(pid, &status, 0);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  auto lastWords = [&] {
+  auto lastWords = [&] {  // its last two lines that are not progress, e.g. the cause and the consequence
     std::ifstream f(log);
-    std::string line, last;
+    std::string line, before, last;
     while (std::getline(f, line))
-      if (!line.empty() && line.find('%') == std::string::npos) last = line;
-    return last;
+      if (!line.empty() && line.find('%') == std::string::npos) before = last, last = line;
+    return before.empty() ? last : before + "; " + last;
   };
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     r.error = "cmgen failed: " + lastWords();

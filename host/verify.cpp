@@ -327,7 +327,7 @@ void checkSpecular(Context& cx) {
         truth.push_back({p[0], p[1], p[2]});
       }
     } else if (alpha == 0) {
-      truth = reference::boxFilteredTexels(cx.img, n, cx.opt.box_points, ids);
+      truth = reference::boxFilteredTexels(cx.img, n, ids);
     } else {
       truth = reference::prefilteredTexels(cx.src(), n, alpha, ids);
     }

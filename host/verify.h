@@ -34,7 +34,6 @@ struct VerifyOptions {
   int texels = 600;        // reference texels per level above face 16 (more: slower, tighter)
   std::string input;       // the input's path, when it moved since the bake ("" = the manifest's)
   std::string device = "auto";  // OpenCL device, only to regenerate a procedural input
-  int box_points = 64;     // level 0: box-filter points per texel edge
 };
 
 struct VerifyCheck {

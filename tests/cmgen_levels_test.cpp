@@ -79,13 +79,14 @@ TEST(CmgenLevels, AlphaIsCmgensMapping) {
 TEST(CmgenLevels, AFailingRunSaysWhyInOneLine) {
   const fs::path d = test::scratchFolder("cmgen_fail");
   const fs::path exe = d / "cmgen";
-  std::ofstream(exe) << "#!/bin/sh\necho 'Could not decode OpenEXR: Unknown compression type.' >&2\nexit 1\n";
+  std::ofstream(exe) << "#!/bin/sh\necho 'Could not decode OpenEXR: Unknown compression type.' >&2\n"
+                        "echo 'Unable to open image: map.exr' >&2\nexit 1\n";
   fs::permissions(exe, fs::perms::owner_all);
   EXPECT_EQ(findCmgen(exe.string()), exe.string());
   EXPECT_EQ(findCmgen((d / "absent").string()), "");
   const CmgenRun r = runCmgen(exe.string(), test::sharedMap("venice_sunset_1k.hdr"), 32, (d / "work").string());
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.error, "cmgen failed: Could not decode OpenEXR: Unknown compression type.");
+  EXPECT_EQ(r.error, "cmgen failed: Could not decode OpenEXR: Unknown compression type.; Unable to open image: map.exr");
   // One that succeeds but writes nothing.
   std::ofstream(exe) << "#!/bin/sh\nexit 0\n";
   const CmgenRun e = runCmgen(exe.string(), test::sharedMap("venice_sunset_1k.hdr"), 32, (d / "work").string());

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <thread>
-#include <unordered_map>
 
 #include "conventions.h"
 
@@ -100,68 +99,130 @@ ReferenceCube resampleEquirectToCube(const EquirectImage& src, int n, int baseDe
   return out;
 }
 
-std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, int n, int s,
-                                                     const std::vector<TexelId>& texels) {
-  const int w = img.width, h = img.height;
-  const double threshold = 16.0 * meanLuminance(img);
-  // The capped part of texel (i, j) is scale(i, j) * L.
-  auto scale = [&](const float* L) {
-    const double y = luminance(L[0], L[1], L[2]);
-    return y > threshold && threshold > 0 ? threshold / y : 1.0;
+namespace {
+
+// The splitting of one source texel against one cube texel: the area of the piece [phi0, phi1] x [z1, z0] that lies
+// in `target`.
+struct TexelClipper {
+  const EquirectImage& src;
+  int n, target, maxDepth;
+
+  int texelAt(double phi, double z) const {
+    const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const FaceCoord fc = directionToFace(rotateY({s * std::cos(phi), z, s * std::sin(phi)}, src.yaw_deg));
+    const int i = std::clamp(int(std::floor((fc.a + 1.0) * 0.5 * n)), 0, n - 1);
+    const int j = std::clamp(int(std::floor((fc.b + 1.0) * 0.5 * n)), 0, n - 1);
+    return (fc.face * n + j) * n + i;
+  }
+  // c00 .. c11: the cube texels of the corners (phi0, z0), (phi1, z0), (phi0, z1), (phi1, z1).
+  double areaIn(double phi0, double phi1, double z0, double z1, int c00, int c10, int c01, int c11, int depth) const {
+    const double area = (phi1 - phi0) * (z0 - z1);
+    if (c00 == c10 && c00 == c01 && c00 == c11) return c00 == target ? area : 0.0;
+    const bool any = c00 == target || c10 == target || c01 == target || c11 == target;
+    // No corner inside: the piece can still hold a corner of the target, but only while it is not much smaller
+    // than the target; below a 32nd of the start piece that sliver is ignored.
+    if (!any && depth >= 5) return 0.0;
+    const double pm = 0.5 * (phi0 + phi1), zm = 0.5 * (z0 + z1);
+    if (depth >= maxDepth) return texelAt(pm, zm) == target ? area : 0.0;
+    const int cm0 = texelAt(pm, z0), c0m = texelAt(phi0, zm), cmm = texelAt(pm, zm), c1m = texelAt(phi1, zm),
+              cm1 = texelAt(pm, z1);
+    return areaIn(phi0, pm, z0, zm, c00, cm0, c0m, cmm, depth + 1) + areaIn(pm, phi1, z0, zm, cm0, c10, cmm, c1m, depth + 1) +
+           areaIn(phi0, pm, zm, z1, c0m, cmm, c01, cm1, depth + 1) + areaIn(pm, phi1, zm, z1, cmm, c1m, cm1, c11, depth + 1);
+  }
+  double areaIn(double phi0, double phi1, double z0, double z1) const {
+    return areaIn(phi0, phi1, z0, z1, texelAt(phi0, z0), texelAt(phi1, z0), texelAt(phi0, z1), texelAt(phi1, z1), 0);
+  }
+};
+
+// The source texels that cube texel (face, i, j) can overlap: rows [j0, j1] and, in each, the columns of one arc
+// [c0, c0 + count) (mod width).
+struct SourceWindow {
+  int j0, j1, c0, count;
+};
+SourceWindow sourceWindow(const EquirectImage& src, int n, const TexelId& t) {
+  const int w = src.width, h = src.height;
+  const int m = std::max(16, int(std::ceil(4.0 * (2.0 / n) / (kPi / h))));  // points per edge: 4 per source row
+  std::vector<double> phis;
+  double vmin = 1, vmax = 0;
+  auto visit = [&](double a, double b) {
+    const UV uv = directionToEquirect(rotateY(normalize(cubeDirection(t.face, a, b)), -src.yaw_deg));
+    vmin = std::min(vmin, uv.v), vmax = std::max(vmax, uv.v);
+    phis.push_back(uv.u);
   };
+  const double x0 = 2.0 * t.i / n - 1.0, y0 = 2.0 * t.j / n - 1.0, d = 2.0 / n;
+  for (int k = 0; k <= m; ++k) {
+    const double f = double(k) / m;
+    visit(x0 + f * d, y0), visit(x0 + f * d, y0 + d), visit(x0, y0 + f * d), visit(x0 + d, y0 + f * d);
+  }
+  // A pole inside the texel: every column of the rows next to it.
+  for (double y : {1.0, -1.0}) {
+    const FaceCoord fc = directionToFace(Vec3{0, y, 0});
+    if (fc.face == t.face && fc.a >= x0 && fc.a <= x0 + d && fc.b >= y0 && fc.b <= y0 + d)
+      (y > 0 ? vmin : vmax) = y > 0 ? 0.0 : 1.0, phis.clear();
+  }
+  SourceWindow win;
+  win.j0 = std::max(0, int(std::floor(vmin * h)) - 1);
+  win.j1 = std::min(h - 1, int(std::floor(vmax * h)) + 1);
+  if (phis.empty()) {
+    win.c0 = 0, win.count = w;
+    return win;
+  }
+  // The smallest arc holding every u: the complement of the largest gap between neighbours on the circle.
+  std::sort(phis.begin(), phis.end());
+  double gap = phis.front() + 1.0 - phis.back(), start = phis.front();
+  for (size_t k = 1; k < phis.size(); ++k)
+    if (phis[k] - phis[k - 1] > gap) gap = phis[k] - phis[k - 1], start = phis[k];
+  const double arc = 1.0 - gap;
+  win.c0 = int(std::floor(start * w)) - 1;
+  win.count = std::min(w, int(std::ceil(arc * w)) + 3);
+  return win;
+}
 
-  // The excess, split exactly, into the cube texels that are asked for.
-  std::unordered_map<size_t, size_t> wanted;  // cube texel index -> position in texels
-  for (size_t k = 0; k < texels.size(); ++k)
-    wanted[(size_t(texels[k].face) * n + texels[k].j) * n + texels[k].i] = k;
-  std::vector<std::array<double, 3>> excess(texels.size(), {0, 0, 0});
-  constexpr int kPieces = 64;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const float* L = img.at(i, j);
-      const double keep = scale(L);
-      if (keep >= 1.0) continue;
-      const double z0 = std::cos(kPi * j / h), z1 = std::cos(kPi * (j + 1) / h);
-      const double area = (2.0 * kPi / w) * (z0 - z1) / (kPieces * kPieces);
-      for (int q = 0; q < kPieces; ++q) {
-        const double z = z0 + (z1 - z0) * (q + 0.5) / kPieces, r = std::sqrt(std::max(0.0, 1.0 - z * z));
-        for (int p = 0; p < kPieces; ++p) {
-          const double phi = 2.0 * kPi * (i + (p + 0.5) / kPieces) / w - kPi;
-          const FaceCoord fc = directionToFace(rotateY({r * std::cos(phi), z, r * std::sin(phi)}, img.yaw_deg));
-          const int ci = std::clamp(int(std::floor((fc.a + 1.0) * 0.5 * n)), 0, n - 1);
-          const int cj = std::clamp(int(std::floor((fc.b + 1.0) * 0.5 * n)), 0, n - 1);
-          const auto it = wanted.find((size_t(fc.face) * n + cj) * n + ci);
-          if (it == wanted.end()) continue;
-          for (int c = 0; c < 3; ++c) excess[it->second][c] += (1.0 - keep) * L[c] * area;
-        }
-      }
-    }
+}  // namespace
 
+std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, int n,
+                                                     const std::vector<TexelId>& texels, int maxDepth,
+                                                     int extraDepth) {
+  const int w = img.width, h = img.height;
+  const double meanY = meanLuminance(img);
+  // Start from pieces well below the smallest cube texel, as resampleEquirectToCube does.
+  const double smallestCubeTexel = (2.0 / n) / 3.0;
+  const int gridPhi = std::max(1, int(std::ceil(2.0 * (2.0 * kPi / w) / smallestCubeTexel)));
+  const int gridTheta = std::max(1, int(std::ceil(2.0 * (kPi / h) / smallestCubeTexel)));
   std::vector<std::array<double, 3>> out(texels.size());
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
   for (unsigned th = 0; th < threads; ++th)
     pool.emplace_back([&, th] {
       for (size_t k = th; k < texels.size(); k += threads) {
-        const TexelId& x = texels[k];
-        double acc[3] = {0, 0, 0}, wsum = 0;
-        for (int q = 0; q < s; ++q)
-          for (int p = 0; p < s; ++p) {
-            const double a = 2.0 * (x.i + (p + 0.5) / s) / n - 1.0, b = 2.0 * (x.j + (q + 0.5) / s) / n - 1.0;
-            const double wt = std::pow(1.0 + a * a + b * b, -1.5);
-            const UV uv = directionToEquirect(rotateY(normalize(cubeDirection(x.face, a, b)), -img.yaw_deg));
-            const int i = std::min(int(uv.u * w), w - 1);
-            const int j = std::min(int(uv.v * h), h - 1);
-            const float* px = img.at(i, j);
-            const double keep = scale(px);
-            for (int c = 0; c < 3; ++c) acc[c] += wt * keep * px[c];
-            wsum += wt;
+        const TexelId& t = texels[k];
+        const SourceWindow win = sourceWindow(img, n, t);
+        TexelClipper clip{img, n, (t.face * n + t.j) * n + t.i, maxDepth};
+        double acc[3] = {0, 0, 0}, areaSum = 0;
+        for (int j = win.j0; j <= win.j1; ++j)
+          for (int c = 0; c < win.count; ++c) {
+            const int i = ((win.c0 + c) % w + w) % w;
+            const float* L = img.at(i, j);
+            const double y = luminance(L[0], L[1], L[2]);
+            const int extra = (meanY > 0 && y > meanY) ? int(std::ceil(std::log2(y / meanY))) : 0;
+            clip.maxDepth = maxDepth + std::min(extra, extraDepth);
+            double area = 0;
+            for (int gj = 0; gj < gridTheta; ++gj) {
+              const double z0 = std::cos(kPi * (j + double(gj) / gridTheta) / h);
+              const double z1 = std::cos(kPi * (j + double(gj + 1) / gridTheta) / h);
+              for (int gi = 0; gi < gridPhi; ++gi) {
+                const double p0 = 2.0 * kPi * (i + double(gi) / gridPhi) / w - kPi;
+                const double p1 = 2.0 * kPi * (i + double(gi + 1) / gridPhi) / w - kPi;
+                area += clip.areaIn(p0, p1, z0, z1);
+              }
+            }
+            for (int ch = 0; ch < 3; ++ch) acc[ch] += L[ch] * area;
+            areaSum += area;
           }
-        const double omega = cubeTexelSolidAngle(x.i, x.j, n);
-        for (int c = 0; c < 3; ++c) out[k][c] = acc[c] / wsum + excess[k][c] / omega;
+        for (int ch = 0; ch < 3; ++ch) out[k][ch] = areaSum > 0 ? acc[ch] / areaSum : 0.0;
       }
     });
-  for (auto& t : pool) t.join();
+  for (auto& th : pool) th.join();
   return out;
 }
 

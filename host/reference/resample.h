@@ -25,15 +25,13 @@ struct ReferenceCube {
 
 ReferenceCube resampleEquirectToCube(const EquirectImage& src, int faceSize, int maxDepth = 8, int extraDepth = 8);
 
-// The same box filter on a subset of a face-size n cube's texels, for large sizes. The source is split as the bake
-// splits it (host/bright_texels.h): texels brighter than 16 x the mean luminance keep 16 x the mean (same colour)
-// and give the rest, their excess, to an exact pass. The capped source is point-sampled, s x s stratified points per
-// cube texel, each looking up the source texel it falls in (after the image's yaw) and weighted by the solid-angle
-// density 1 / (1 + a^2 + b^2)^(3/2): its error is about 1 / (s * 8) of a texel edge's share of a contrast of at
-// most 16. Each bright texel's excess is split into 64 x 64 pieces of equal solid angle (equal steps in phi and
-// cos theta), each credited whole to the cube texel its centre falls in, and divided by that texel's exact solid
-// angle: a sun keeps its energy and its place to a 64th of a source texel.
-std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& src, int n, int s,
-                                                     const std::vector<TexelId>& texels);
+// The same box filter on a subset of a face-size n cube's texels, for large sizes, by the same splitting restricted
+// to each listed texel c: the source texels its boundary reaches (the rows and the arc of columns that points along
+// its four edges fall in, one more on every side) are split in (phi, cos theta) until a piece's four corners agree
+// on whether they lie in c, or the piece is maxDepth (plus log2(Y / mean), at most extraDepth, for bright texels)
+// splits deep; value(c) = sum L_s area(s in c) / sum area(s in c). A constant map gives the constant exactly.
+std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& src, int n,
+                                                     const std::vector<TexelId>& texels, int maxDepth = 8,
+                                                     int extraDepth = 8);
 
 }  // namespace envbake::reference
