@@ -25,8 +25,10 @@ namespace {
 
 // cmgen's points for one job: its whole run timed, each level k >= 1 against the reference at its own alpha, in
 // the file's own orientation.
+// asIs: the reference source of the file's pixels as they are, when the job's own is that (else built here).
 void chartCmgen(const std::string& exe, const Job& job, const EquirectImage& img, int n0, const fs::path& work,
-                const ChartOptions& opt, ChartResult& result, const std::function<void(const std::string&)>& progress) {
+                const reference::SourceTexels* asIs, const ChartOptions& opt, ChartResult& result,
+                const std::function<void(const std::string&)>& progress) {
   auto skip = [&](const std::string& why) { result.notes.push_back(job.name + ": no cmgen points: " + why); };
   if (job.input.is_procedural) return skip("a procedural input (cmgen reads files only)");
   if (job.input.path.find("{face}") != std::string::npos || job.input.scale != 1.0)
@@ -35,9 +37,13 @@ void chartCmgen(const std::string& exe, const Job& job, const EquirectImage& img
   const CmgenRun run = runCmgen(exe, job.input.path, n0, (work / job.name).string());
   fs::remove_all(work / job.name);
   if (!run.ok) return skip(run.error);
-  EquirectImage asIs = img;  // cmgen sees the file's pixels as they are: yaw 0
-  asIs.yaw_deg = 0;
-  const reference::SourceTexels ref = reference::sourceTexels(asIs);
+  reference::SourceTexels own;
+  if (!asIs) {  // cmgen sees the file's pixels as they are: yaw 0
+    EquirectImage unturned = img;
+    unturned.yaw_deg = 0;
+    own = reference::sourceTexels(unturned);
+  }
+  const reference::SourceTexels& ref = asIs ? *asIs : own;
   for (const CmgenLevel& lv : run.levels) {
     if (lv.level == 0) continue;
     if (progress) progress(job.name + ": cmgen level " + std::to_string(lv.level) + " reference");
@@ -116,7 +122,9 @@ ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<cons
       if (has("auto")) add(base, "auto", base.method == "fis" ? base.samples : 6 * base.quadrature_face_size *
                                                                                 base.quadrature_face_size);
     }
-    if (!cmgen.empty()) chartCmgen(cmgen, *job, img, n0, fs::path(file.output_dir) / "chart_cmgen", opt, result, progress);
+    if (!cmgen.empty())
+      chartCmgen(cmgen, *job, img, n0, fs::path(file.output_dir) / "chart_cmgen",
+                 !cube && img.yaw_deg == 0 ? &ref : nullptr, opt, result, progress);
     if (job->irradiance) {
       if (progress) progress(job->name + ": irradiance");
       const auto t0 = std::chrono::steady_clock::now();

@@ -1,6 +1,5 @@
 #include "cmgen_levels.h"
 
-#include <OpenImageIO/imageio.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "image_reader.h"
 
 namespace envbake {
 
@@ -38,19 +39,13 @@ std::pair<int, int> orientPixel(const FaceOrient& o, int i, int j, int n) {
 }
 
 FaceImage readFaceImage(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw std::runtime_error(path + ": cannot read: " + OIIO::geterror());
-  const auto& spec = in->spec();
-  if (spec.width != spec.height) throw std::runtime_error(path + ": not square");
+  const ImagePixels p = readImagePixels(path);
+  if (p.width != p.height) throw std::runtime_error(path + ": not square");
   FaceImage f;
-  f.n = spec.width;
-  const int nc = spec.nchannels;
-  std::vector<float> buf(size_t(f.n) * f.n * nc);
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, buf.data()))
-    throw std::runtime_error(path + ": cannot decode: " + in->geterror());
+  f.n = p.width;
   f.rgb.resize(size_t(f.n) * f.n * 3);
   for (size_t t = 0; t < size_t(f.n) * f.n; ++t)
-    for (int c = 0; c < 3; ++c) f.rgb[t * 3 + c] = buf[t * nc + (nc >= 3 ? c : 0)];
+    for (int c = 0; c < 3; ++c) f.rgb[t * 3 + c] = p.f[t * p.channels + (p.channels >= 3 ? c : 0)];
   return f;
 }
 

@@ -1,7 +1,6 @@
 #include "verify.h"
 
 #include <Imath/half.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +17,7 @@
 #include "conventions.h"
 #include "cube_pyramid.h"
 #include "exr_writer.h"
+#include "image_reader.h"
 #include "image_writers.h"
 #include "ldr_encoding.h"
 #include "map_loader.h"
@@ -83,29 +83,6 @@ ProceduralSpec proceduralFromJson(const json& j) {
   return p;
 }
 
-// Pixels of any image OpenImageIO reads, as floats (or bytes), all channels.
-struct Pixels {
-  int width = 0, height = 0, channels = 0;
-  std::vector<float> f;
-  std::vector<uint8_t> bytes;  // when read as UINT8 (RGBM / RGBD)
-  std::vector<uint32_t> u32;   // when read as UINT32 (alias indices)
-};
-Pixels readPixels(const std::string& path, OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT) {
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw std::runtime_error(path + ": cannot read: " + OIIO::geterror());
-  Pixels p;
-  p.width = in->spec().width, p.height = in->spec().height, p.channels = in->spec().nchannels;
-  const size_t n = size_t(p.width) * p.height * p.channels;
-  void* dst = nullptr;
-  if (type == OIIO::TypeDesc::UINT8) p.bytes.resize(n), dst = p.bytes.data();
-  else if (type == OIIO::TypeDesc::UINT32) p.u32.resize(n), dst = p.u32.data();
-  else p.f.resize(n), dst = p.f.data();
-  if (!in->read_image(0, 0, 0, p.channels, type, dst)) throw std::runtime_error(path + ": cannot decode: " + in->geterror());
-  return p;
-}
-
 size_t countNonfinite(const std::vector<float>& v) {
   size_t k = 0;
   for (float x : v) k += !std::isfinite(x);
@@ -166,14 +143,14 @@ struct ReadCube {
 ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
   ReadCube r;
   if (g.layout == "equirect") {
-    const Pixels p = readPixels((dir / g.entries.front().value("path", "")).string());
+    const ImagePixels p = readImagePixels((dir / g.entries.front().value("path", "")).string());
     r.nonfinite = countNonfinite(p.f);
     r.comparable = false;
     return r;
   }
   if (g.layout == "strip") {
     const std::string path = (dir / g.entries.front().value("path", "")).string();
-    const Pixels raw = readPixels(path);
+    const ImagePixels raw = readImagePixels(path);
     r.nonfinite = countNonfinite(raw.f);
     LoadedMap m = loadMap(path, LoadOptions{"strip", 1.0});
     r.cube = std::move(m.cube);
@@ -191,14 +168,14 @@ ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
     if (fi < 0) throw std::runtime_error(path + ": face '" + face + "' is not one of +X .. -Z");
     std::vector<float> rgb(size_t(n) * n * 3);
     if (g.format == "png") {
-      const Pixels p = readPixels(path, OIIO::TypeDesc::UINT8);
+      const ImagePixels p = readImagePixels(path, OIIO::TypeDesc::UINT8);
       if (p.width != n || p.height != n || p.channels != 4)
         throw std::runtime_error(path + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " RGBA");
       r.preset = ldrCustomPreset(e.value("encoding", "rgbm"), e.value("range", 1.0), e.value("gamma", 1.0));
       r.ldr = true;
       decodeLdr(p.bytes.data(), size_t(n) * n, r.preset, rgb.data());
     } else {
-      const Pixels p = readPixels(path);
+      const ImagePixels p = readImagePixels(path);
       if (p.width != n || p.height != n || p.channels < 3)
         throw std::runtime_error(path + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " RGB");
       r.nonfinite += countNonfinite(p.f);
@@ -386,7 +363,7 @@ void checkDfg(Context& cx) {
     VerifyCheck c;
     c.product = "dfg", c.files = f.value("path", "") + " (" + f.value("pixel", "") + ")", c.measure = "max abs";
     try {
-      const Pixels p = readPixels((cx.dir / f.value("path", "")).string());
+      const ImagePixels p = readImagePixels((cx.dir / f.value("path", "")).string());
       if (p.width != size || p.height != size || p.channels < 2) throw std::runtime_error(c.files + ": not a " + std::to_string(size) + "^2 table of 2+ channels");
       if (size_t k = countNonfinite(p.f)) cx.report.problems.push_back(c.files + ": " + std::to_string(k) + " non-finite values");
       for (size_t k = 0; k < ids.size(); ++k) {
@@ -423,7 +400,7 @@ void checkCdf(Context& cx) {
     c.measure = relative ? "max rel" : "max abs";
     try {
       if (!paths.count(array)) throw std::runtime_error("the manifest lists no " + array + " array");
-      const Pixels p = readPixels((cx.dir / paths[array]).string());
+      const ImagePixels p = readImagePixels((cx.dir / paths[array]).string());
       if (size_t(p.width) * p.height != want.size())
         throw std::runtime_error(c.files + ": " + std::to_string(p.width) + "x" + std::to_string(p.height) +
                                  " values, the reference has " + std::to_string(want.size()));
@@ -451,8 +428,8 @@ void checkCdf(Context& cx) {
     VerifyCheck c;
     c.product = "cdf", c.files = paths["alias_probability"] + " + alias_index", c.measure = "max rel";
     try {
-      const Pixels pr = readPixels((cx.dir / paths["alias_probability"]).string());
-      const Pixels ix = readPixels((cx.dir / paths["alias_index"]).string(), OIIO::TypeDesc::UINT32);
+      const ImagePixels pr = readImagePixels((cx.dir / paths["alias_probability"]).string());
+      const ImagePixels ix = readImagePixels((cx.dir / paths["alias_index"]).string(), OIIO::TypeDesc::UINT32);
       const size_t N = ref.probability.size();
       if (pr.f.size() != N || ix.u32.size() != N) throw std::runtime_error("alias tables are not " + std::to_string(N) + " texels");
       // Texel k is drawn with probability (keep_k + sum over j aliased to k of (1 - keep_j)) / N.

@@ -21,21 +21,40 @@ double meanLuminance(const EquirectImage& src) {
   return energy / (4.0 * kPi);
 }
 
+// Cube texel (face * n * n + j * n + i) seen in direction (phi, z = cos theta) of the source, after the yaw.
+int cubeTexelAt(const EquirectImage& src, int n, double phi, double z) {
+  const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
+  const FaceCoord fc = directionToFace(rotateY({s * std::cos(phi), z, s * std::sin(phi)}, src.yaw_deg));
+  const int i = std::clamp(int(std::floor((fc.a + 1.0) * 0.5 * n)), 0, n - 1);
+  const int j = std::clamp(int(std::floor((fc.b + 1.0) * 0.5 * n)), 0, n - 1);
+  return (fc.face * n + j) * n + i;
+}
+
+// Every source texel starts as gridPhi x gridTheta pieces well below the smallest cube texel (a third of 2/n across,
+// at the face corners), so that the corner test never sees a piece that spans a whole cube texel.
+struct StartGrid {
+  int phi, theta;
+};
+StartGrid startGrid(const EquirectImage& src, int n) {
+  const double smallestCubeTexel = (2.0 / n) / 3.0;
+  return {std::max(1, int(std::ceil(2.0 * (2.0 * kPi / src.width) / smallestCubeTexel))),
+          std::max(1, int(std::ceil(2.0 * (kPi / src.height) / smallestCubeTexel)))};
+}
+
+// Texels brighter than the mean are split log2(Y / mean) levels deeper, at most extraDepth more.
+int splitDepth(const float* L, double meanY, int baseDepth, int extraDepth) {
+  const double y = luminance(L[0], L[1], L[2]);
+  const int extra = (meanY > 0 && y > meanY) ? int(std::ceil(std::log2(y / meanY))) : 0;
+  return baseDepth + std::min(extra, extraDepth);
+}
+
 struct Splitter {
   const EquirectImage& src;
   int n;
   int maxDepth;  // for the texel being split
   ReferenceCube& out;
 
-  // Cube texel (face * n * n + j * n + i) seen in direction (phi, z) of the source, after the yaw.
-  int texelAt(double phi, double z) const {
-    const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const Vec3 d = rotateY({s * std::cos(phi), z, s * std::sin(phi)}, src.yaw_deg);
-    const FaceCoord fc = directionToFace(d);
-    const int i = std::clamp(int(std::floor((fc.a + 1.0) * 0.5 * n)), 0, n - 1);
-    const int j = std::clamp(int(std::floor((fc.b + 1.0) * 0.5 * n)), 0, n - 1);
-    return (fc.face * n + j) * n + i;
-  }
+  int texelAt(double phi, double z) const { return cubeTexelAt(src, n, phi, z); }
 
   void credit(int texel, const float* L, double area) {
     for (int ch = 0; ch < 3; ++ch) out.rgb[size_t(texel) * 3 + ch] += L[ch] * area;
@@ -66,17 +85,11 @@ ReferenceCube resampleEquirectToCube(const EquirectImage& src, int n, int baseDe
   Splitter sp{src, n, baseDepth, out};
   const int w = src.width, h = src.height;
   const double meanY = meanLuminance(src);
-  // Start from pieces well below the smallest cube texel (a third of 2/n across, at the face corners), so that
-  // the corner test never sees a piece that spans a whole cube texel.
-  const double smallestCubeTexel = (2.0 / n) / 3.0;
-  const int gridPhi = std::max(1, int(std::ceil(2.0 * (2.0 * kPi / w) / smallestCubeTexel)));
-  const int gridTheta = std::max(1, int(std::ceil(2.0 * (kPi / h) / smallestCubeTexel)));
+  const auto [gridPhi, gridTheta] = startGrid(src, n);
   for (int j = 0; j < h; ++j) {
     for (int i = 0; i < w; ++i) {
       const float* L = src.at(i, j);
-      const double y = luminance(L[0], L[1], L[2]);
-      const int extra = (meanY > 0 && y > meanY) ? int(std::ceil(std::log2(y / meanY))) : 0;
-      sp.maxDepth = baseDepth + std::min(extra, extraDepth);
+      sp.maxDepth = splitDepth(L, meanY, baseDepth, extraDepth);
       for (int gj = 0; gj < gridTheta; ++gj) {
         // Split the row evenly in theta (pieces of similar shape), integrate exactly in z = cos theta.
         const double t0 = kPi * (j + double(gj) / gridTheta) / h, t1 = kPi * (j + double(gj + 1) / gridTheta) / h;
@@ -107,13 +120,7 @@ struct TexelClipper {
   const EquirectImage& src;
   int n, target, maxDepth;
 
-  int texelAt(double phi, double z) const {
-    const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const FaceCoord fc = directionToFace(rotateY({s * std::cos(phi), z, s * std::sin(phi)}, src.yaw_deg));
-    const int i = std::clamp(int(std::floor((fc.a + 1.0) * 0.5 * n)), 0, n - 1);
-    const int j = std::clamp(int(std::floor((fc.b + 1.0) * 0.5 * n)), 0, n - 1);
-    return (fc.face * n + j) * n + i;
-  }
+  int texelAt(double phi, double z) const { return cubeTexelAt(src, n, phi, z); }
   // c00 .. c11: the cube texels of the corners (phi0, z0), (phi1, z0), (phi0, z1), (phi1, z1).
   double areaIn(double phi0, double phi1, double z0, double z1, int c00, int c10, int c01, int c11, int depth) const {
     const double area = (phi1 - phi0) * (z0 - z1);
@@ -185,10 +192,7 @@ std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, i
                                                      int extraDepth) {
   const int w = img.width, h = img.height;
   const double meanY = meanLuminance(img);
-  // Start from pieces well below the smallest cube texel, as resampleEquirectToCube does.
-  const double smallestCubeTexel = (2.0 / n) / 3.0;
-  const int gridPhi = std::max(1, int(std::ceil(2.0 * (2.0 * kPi / w) / smallestCubeTexel)));
-  const int gridTheta = std::max(1, int(std::ceil(2.0 * (kPi / h) / smallestCubeTexel)));
+  const auto [gridPhi, gridTheta] = startGrid(img, n);
   std::vector<std::array<double, 3>> out(texels.size());
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
@@ -203,9 +207,7 @@ std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, i
           for (int c = 0; c < win.count; ++c) {
             const int i = ((win.c0 + c) % w + w) % w;
             const float* L = img.at(i, j);
-            const double y = luminance(L[0], L[1], L[2]);
-            const int extra = (meanY > 0 && y > meanY) ? int(std::ceil(std::log2(y / meanY))) : 0;
-            clip.maxDepth = maxDepth + std::min(extra, extraDepth);
+            clip.maxDepth = splitDepth(L, meanY, maxDepth, extraDepth);
             double area = 0;
             for (int gj = 0; gj < gridTheta; ++gj) {
               const double z0 = std::cos(kPi * (j + double(gj) / gridTheta) / h);
