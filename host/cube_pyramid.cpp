@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "conventions.h"
 
@@ -52,7 +53,10 @@ CubePyramid buildCubePyramid(const CubeMap& base) {
 }
 
 CubeMap downsampleCube(const CubeMap& base, int n) {
-  if (n < 1 || base.size < n || base.size % n) throw std::runtime_error("downsampleCube: face size does not divide");
+  const int ratio = n > 0 ? base.size / n : 0;
+  if (n < 1 || base.size % n || ratio < 1 || (ratio & (ratio - 1)))
+    throw std::runtime_error("downsampleCube: face size " + std::to_string(base.size) + " is not " +
+                             std::to_string(n) + " times a power of two");
   CubeMap cur = base;
   while (cur.size > n) {
     const int c = cur.size, h = c / 2;

@@ -6,6 +6,7 @@
 
 #include "conventions.h"
 #include "cube_pyramid.h"
+#include "cube_resample.h"
 #include "ggx_sampling.h"
 
 namespace envbake {
@@ -69,19 +70,22 @@ std::vector<cl_float4> texelTable(int n) {
   return t;
 }
 
-}  // namespace
-
-bool usesNativeCube(const CubeMap* native, int n0) {
-  if (!native || native->size < n0 || native->size % n0) return false;
-  const int ratio = native->size / n0;
-  return (ratio & (ratio - 1)) == 0;
+// The remainder's base face size for a cube input: the base (a power of two), or, where the input's texels nest
+// into n0, the finest size up to the base that they nest into (no finer than the input).
+int remainderCubeSize(int inputSize, int n0, int base) {
+  if (!cubeTexelsNest(inputSize, n0)) return base;
+  int nb = n0;
+  while (nb * 2 <= std::min(base, inputSize) && cubeTexelsNest(inputSize, nb * 2)) nb *= 2;
+  return nb;
 }
+
+}  // namespace
 
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int n0, double thresholdOverMean,
                                      size_t maxBright, const CubeMap* native) {
   SpecularSource src;
   src.n0 = n0;
-  const bool cube = usesNativeCube(native, n0);
+  const bool cube = native && native->size > 0;
   // 1. The bright texels, split off: the source's own texels, equirect or cube.
   const BrightSplit split = cube ? splitBrightTexels(*native, thresholdOverMean, maxBright)
                                  : splitBrightTexels(img, thresholdOverMean, maxBright);
@@ -93,18 +97,17 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
   CubeMap remainder;
   if (cube) {
     auto t0 = std::chrono::steady_clock::now();
-    src.level0 = downsampleCube(*native, n0);
+    src.level0 = resampleCube(*native, n0);
     CubeMap kept = *native;
     for (size_t t = 0; t < split.keep.size(); ++t)
       for (int c = 0; c < 3; ++c) kept.rgb[3 * t + c] *= split.keep[t];
-    // The finest size up to the base that the input's texels nest into.
-    int nb = n0;
-    while (nb * 2 <= std::min(base, native->size) && native->size % (nb * 2) == 0) nb *= 2;
-    remainder = downsampleCube(kept, nb);
+    remainder = resampleCube(kept, remainderCubeSize(native->size, n0, base));
     src.resample.kernel_ms = msSince(t0);
     src.resample.refine = 0;
     src.level0_method = "the input cube (" + std::to_string(native->size) + "^2 faces) box-filtered to " +
-                        std::to_string(n0) + ": exact, its texels nest";
+                        std::to_string(n0) + (cubeTexelsNest(native->size, n0)
+                                                  ? ": exact, its texels nest"
+                                                  : ": exact, each texel cut by the other grid's edges");
   } else {
     src.level0 = resampleToCube(cl, img, n0, split.keep, remainder, &src.resample);
     if (base > n0) {

@@ -35,9 +35,9 @@ int specularLevelCount(int cubeSize, int minFaceSize);
 // source's equator texels (2 pi / W): N <= W / pi, clamped to [1, 4096].
 int autoCubeSize(int sourceWidth);
 
-// native: the input cube, when the map came as one (host/map_loader.h) and is not rotated. When its face size is
-// cubeSize times a power of two, level 0 is its exact box filter and the bright texels are its own texels, so a
-// cube input is not resampled through an equirect; otherwise img is used.
+// native: the input cube, when the map came as one (host/map_loader.h) and is not rotated. Then level 0 is its
+// exact box filter at any face size (host/cube_resample.h) and the bright texels are its own texels: a cube input
+// is never resampled through an equirect. Otherwise img is used.
 SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int cubeSize,
                                 const SpecularSettings& settings, const CubeMap* native = nullptr);
 
@@ -54,7 +54,6 @@ struct SpecularSource {
   int bright_count = 0;
   std::string level0_method;  // how level 0 was made, in words
 };
-bool usesNativeCube(const CubeMap* native, int cubeSize);
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int cubeSize, double thresholdOverMean,
                                      size_t maxBright, const CubeMap* native = nullptr);
 CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelPlan& plan, double* kernelMs = nullptr);

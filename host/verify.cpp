@@ -298,12 +298,8 @@ void checkSpecular(Context& cx) {
     const auto ids = reference::texelSubset(n, size_t(cx.opt.texels), 16);
     cx.say("specular level " + std::to_string(level) + ": reference on " + std::to_string(ids.size()) + " texels");
     Truth truth;
-    if (alpha == 0 && cx.native.size > 0 && cx.native.size % n == 0) {
-      const CubeMap box = downsampleCube(cx.native, n);
-      for (const auto& t : ids) {
-        const float* p = box.at(t.face, t.i, t.j);
-        truth.push_back({p[0], p[1], p[2]});
-      }
+    if (alpha == 0 && cx.native.size > 0) {
+      truth = reference::boxFilteredTexels(cx.native, n, ids);
     } else if (alpha == 0) {
       truth = reference::boxFilteredTexels(cx.img, n, ids);
     } else {

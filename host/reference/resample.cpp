@@ -228,4 +228,29 @@ std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, i
   return out;
 }
 
+std::vector<std::array<double, 3>> boxFilteredTexels(const CubeMap& src, int n, const std::vector<TexelId>& texels) {
+  const int m = src.size;
+  std::vector<std::array<double, 3>> out;
+  for (const TexelId& t : texels) {
+    const double x0 = 2.0 * t.i / n - 1.0, x1 = 2.0 * (t.i + 1) / n - 1.0;
+    const double y0 = 2.0 * t.j / n - 1.0, y1 = 2.0 * (t.j + 1) / n - 1.0;
+    // The input texels that can meet c: one more on every side of those its corners fall in.
+    auto first = [m](double a) { return std::max(0, int(std::floor((a + 1.0) * 0.5 * m)) - 1); };
+    auto last = [m](double a) { return std::min(m - 1, int(std::floor((a + 1.0) * 0.5 * m)) + 1); };
+    double acc[3] = {0, 0, 0}, omegaSum = 0;
+    for (int sj = first(y0); sj <= last(y1); ++sj)
+      for (int si = first(x0); si <= last(x1); ++si) {
+        const double lo = std::max(x0, 2.0 * si / m - 1.0), hi = std::min(x1, 2.0 * (si + 1) / m - 1.0);
+        const double bottom = std::max(y0, 2.0 * sj / m - 1.0), top = std::min(y1, 2.0 * (sj + 1) / m - 1.0);
+        if (hi <= lo || top <= bottom) continue;
+        const double omega = faceRectSolidAngle(lo, bottom, hi, top);
+        const float* L = src.at(t.face, si, sj);
+        for (int c = 0; c < 3; ++c) acc[c] += L[c] * omega;
+        omegaSum += omega;
+      }
+    out.push_back({acc[0] / omegaSum, acc[1] / omegaSum, acc[2] / omegaSum});
+  }
+  return out;
+}
+
 }  // namespace envbake::reference

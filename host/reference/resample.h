@@ -12,6 +12,7 @@
 #pragma once
 #include <vector>
 
+#include "cube_map.h"
 #include "equirect_image.h"
 #include "reference/specular.h"
 
@@ -33,5 +34,10 @@ ReferenceCube resampleEquirectToCube(const EquirectImage& src, int faceSize, int
 std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& src, int n,
                                                      const std::vector<TexelId>& texels, int maxDepth = 8,
                                                      int extraDepth = 8);
+
+// The box filter of a cube input to face size n on the listed texels: the input is piecewise constant over its
+// texels, and value(c) = sum L_s omega(s intersected with c) / sum omega(s intersected with c), summed over the
+// input texels s of c's face whose rectangle meets c's (face coordinates, exact rectangle solid angles).
+std::vector<std::array<double, 3>> boxFilteredTexels(const CubeMap& src, int n, const std::vector<TexelId>& texels);
 
 }  // namespace envbake::reference
