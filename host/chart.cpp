@@ -1,5 +1,7 @@
 #include "chart.h"
 
+#include "environment.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -74,17 +76,10 @@ ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<cons
                                                : opt.cmgen + ": not an executable: no cmgen points");
   auto has = [&](const char* m) { return std::find(opt.methods.begin(), opt.methods.end(), m) != opt.methods.end(); };
   for (const Job* job : jobs) {
-    EquirectImage img;
-    CubeMap native;
-    if (job->input.is_procedural) img = generateProcedural(cl, job->input.procedural);
-    else {
-      LoadedMap m = loadMap(job->input.path, LoadOptions{job->input.layout, job->input.scale});
-      img = std::move(m.image);
-      native = std::move(m.cube);
-    }
-    img.yaw_deg += job->rotation_deg;
-    const CubeMap* cube = native.size > 0 && img.yaw_deg == 0 ? &native : nullptr;
-    const int n0 = job->cube_size > 0 ? job->cube_size : native.size > 0 ? native.size : autoCubeSize(img.width);
+    const Environment env = resolveEnvironment(&cl, job->input, job->rotation_deg, job->cube_size);
+    const EquirectImage& img = env.image;
+    const CubeMap* cube = env.inputCube();
+    const int n0 = env.cube_size;
     const SpecularSettings& s = job->specular_settings;
     const int count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
     const SpecularSource src =

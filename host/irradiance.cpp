@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "specular.h"
 
@@ -49,14 +50,22 @@ ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3
   return r;
 }
 
+bool irradianceCanShare(const SpecularSource& src) {
+  const std::vector<int>& sizes = src.pyramid_sizes;
+  return std::find(sizes.begin(), sizes.end(), kQuadratureFace) != sizes.end() &&
+         src.bright.threshold_over_mean == brightThresholdOverMean(SpecularSettings{});
+}
+
 IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const IrradianceSettings& s,
-                                const CubeMap* native) {
+                                const CubeMap* native, const SpecularSource* shared) {
   IrradianceResult res;
   auto t0 = std::chrono::steady_clock::now();
   const int np = kQuadratureFace;
-  SpecularSettings ss;
-  const SpecularSource src =
-      prepareSpecularSource(cl, img, np, brightThresholdOverMean(ss), maxBrightTexels(np), native);
+  std::optional<SpecularSource> own;
+  if (!shared || !irradianceCanShare(*shared))
+    own = prepareSpecularSource(cl, img, np, brightThresholdOverMean(SpecularSettings{}), maxBrightTexels(np), native);
+  const SpecularSource& src = own ? *own : *shared;
+  res.shared_preparation = !own;
   LevelPlan p;
   p.level = 0;
   p.face_size = s.cube_size;

@@ -17,6 +17,7 @@
 #include "equirect_image.h"
 #include "opencl_runtime.h"
 #include "sh9.h"
+#include "specular.h"
 #include "specular_plan.h"
 
 namespace envbake {
@@ -44,13 +45,18 @@ struct IrradianceResult {
   std::array<double, 3> window{1, 1, 1};
   ShError sh_error_windowed;          // with the window (equal to sh_error when there is none)
   double cube_ms = 0, sh_ms = 0;
+  bool shared_preparation = false;    // filtered the specular chain's pyramid (bakeIrradiance's shared)
 };
 
 ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3>& window = {1, 1, 1});
 std::array<double, 3> hannWindow(double cutoff);
 
-// native: the input cube, as for bakeSpecularChain (host/specular.h).
+// native: the input cube, as for bakeSpecularChain (host/specular.h). shared: the specular chain's prepared
+// source, when the job bakes both: its pyramid holds a 32^2-per-face level of the same remainder, and its bright
+// texels are split at the same threshold, so the irradiance pass reuses it instead of preparing its own (a second
+// bright-texel split, level-0 resample and pyramid). It is used when irradianceCanShare says so.
 IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const IrradianceSettings& s,
-                                const CubeMap* native = nullptr);
+                                const CubeMap* native = nullptr, const SpecularSource* shared = nullptr);
+bool irradianceCanShare(const SpecularSource& src);
 
 }  // namespace envbake

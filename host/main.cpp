@@ -237,9 +237,10 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
           say(line);
         }
       };
-      std::string why;
+      const UpToDate current = opt.force ? UpToDate{} : upToDate(parsed.file, *j, run);
+      const std::string& why = current.reason;
       JobResult r;
-      if (!opt.force && upToDate(parsed.file, *j, why, run)) {
+      if (current.yes) {
         r.name = j->name;
         r.ok = r.skipped = true;
         r.reason = why;

@@ -197,9 +197,13 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
 
 SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int n0, const SpecularSettings& s,
                                 const CubeMap* native) {
+  const SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(s), maxBrightTexels(n0), native);
+  return bakeSpecularChain(cl, src, s);
+}
+
+SpecularChain bakeSpecularChain(ClRuntime& cl, const SpecularSource& src, const SpecularSettings& s) {
   SpecularChain chain;
-  const int count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
-  SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(s), maxBrightTexels(n0), native);
+  const int n0 = src.n0, count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
   chain.level0_method = src.level0_method;
   chain.bright = src.bright;
   chain.resample = src.resample;
@@ -208,7 +212,7 @@ SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int n0,
   SpecularLevel level0;
   level0.plan = plans[0];
   level0.kernel_ms = src.resample.kernel_ms;
-  level0.cube = std::move(src.level0);
+  level0.cube = src.level0;
   chain.levels.push_back(std::move(level0));
   for (int k = 1; k < count; ++k) {
     SpecularLevel lv;

@@ -57,5 +57,8 @@ struct SpecularSource {
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int cubeSize, double thresholdOverMean,
                                      size_t maxBright, const CubeMap* native = nullptr);
 CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelPlan& plan, double* kernelMs = nullptr);
+// The chain from a prepared source (what bakeSpecularChain does after prepareSpecularSource); the bake keeps the
+// source for the irradiance product, which filters the same pyramid (host/irradiance.h).
+SpecularChain bakeSpecularChain(ClRuntime& cl, const SpecularSource& src, const SpecularSettings& settings);
 
 }  // namespace envbake

@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 
-#include "bake.h"
+#include "environment.h"
+#include "manifest.h"
+#include "up_to_date.h"
 #include "cdf.h"
 #include "cmgen_levels.h"
 #include "conventions.h"
-#include "cube_pyramid.h"
 #include "exr_writer.h"
 #include "file_reading.h"
 #include "image_reader.h"
@@ -32,7 +32,6 @@
 namespace envbake {
 
 namespace fs = std::filesystem;
-using json = nlohmann::json;
 using reference::TexelId;
 using Truth = std::vector<std::array<double, 3>>;
 
@@ -44,45 +43,6 @@ bool VerifyReport::ok() const {
 }
 
 namespace {
-
-json readJson(const fs::path& p) {
-  std::string text;
-  try {
-    text = readFileBytes(p.string());
-  } catch (const std::exception& e) {
-    throw VerifyError(e.what());
-  }
-  try {
-    return json::parse(text);
-  } catch (const std::exception& e) {
-    throw VerifyError(p.string() + ": not valid JSON: " + e.what());
-  }
-}
-
-Rgb rgbOf(const json& a) { return {a.at(0).get<float>(), a.at(1).get<float>(), a.at(2).get<float>()}; }
-
-ProceduralSpec proceduralFromJson(const json& j) {
-  ProceduralSpec p;
-  p.kind = j.at("procedural").get<std::string>();
-  p.width = j.at("width").get<int>();
-  if (p.kind == "sky") {
-    p.zenith = rgbOf(j.at("zenith"));
-    p.horizon = rgbOf(j.at("horizon"));
-    p.ground = rgbOf(j.at("ground"));
-    p.sun_radiance = rgbOf(j.at("sun_radiance"));
-    p.sun_elevation_deg = j.at("sun_elevation_deg").get<double>();
-    p.sun_azimuth_deg = j.at("sun_azimuth_deg").get<double>();
-    p.sun_diameter_deg = j.at("sun_diameter_deg").get<double>();
-  } else {
-    p.value = rgbOf(j.at("value"));
-    if (p.kind == "point") {
-      p.background = rgbOf(j.at("background"));
-      p.elevation_deg = j.at("elevation_deg").get<double>();
-      p.azimuth_deg = j.at("azimuth_deg").get<double>();
-    }
-  }
-  return p;
-}
 
 size_t countNonfinite(const std::vector<float>& v) {
   size_t k = 0;
@@ -99,9 +59,9 @@ std::string pct(double v) {
 // The files of one product level in one format: six faces, a strip, or a lat-long.
 struct FileGroup {
   std::string format, layout, pixel;
-  std::vector<json> entries;
+  std::vector<ManifestFile> entries;
   std::string label() const {
-    std::string p = entries.front().value("path", "");
+    std::string p = entries.front().path;
     if (layout == "faces" && entries.size() > 1) {
       const std::string suffix = std::string(faceFileSuffix(0));
       const size_t at = p.rfind(suffix + ".");
@@ -111,20 +71,17 @@ struct FileGroup {
   }
 };
 
-std::vector<FileGroup> groupsOf(const json& files, const std::string& product, int level) {
+std::vector<FileGroup> groupsOf(const std::vector<ManifestFile>& files, const std::string& product, int level) {
   std::map<std::string, FileGroup> groups;
   std::vector<std::string> order;
-  for (const json& f : files) {
-    if (f.value("product", "") != product) continue;
-    if (level >= 0 && f.value("level", -1) != level) continue;
-    const std::string fmt = f.value("format", "");
-    if (fmt != "exr" && fmt != "hdr" && fmt != "png") continue;  // e.g. sh9.txt
-    const std::string layout = f.contains("face") ? "faces" : f.value("layout", "");
-    const std::string key = f.value("format", "") + "|" + layout + "|" + f.value("pixel", "") + "|" +
-                            f.value("preset", "") + "|" + std::to_string(f.value("range", 0.0));
+  for (const ManifestFile& f : files) {
+    if (f.product != product) continue;
+    if (level >= 0 && f.level != level) continue;
+    if (f.format != "exr" && f.format != "hdr" && f.format != "png") continue;  // e.g. sh9.txt
+    const std::string key = f.format + "|" + f.layout + "|" + f.pixel + "|" + f.preset + "|" + std::to_string(f.range);
     if (!groups.count(key)) {
       order.push_back(key);
-      groups[key] = FileGroup{f.value("format", ""), layout, f.value("pixel", ""), {}};
+      groups[key] = FileGroup{f.format, f.layout, f.pixel, {}};
     }
     groups[key].entries.push_back(f);
   }
@@ -144,13 +101,13 @@ struct ReadCube {
 ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
   ReadCube r;
   if (g.layout == "equirect") {
-    const ImagePixels p = readImagePixels((dir / g.entries.front().value("path", "")).string());
+    const ImagePixels p = readImagePixels((dir / g.entries.front().path).string());
     r.nonfinite = countNonfinite(p.f);
     r.comparable = false;
     return r;
   }
   if (g.layout == "strip") {
-    const std::string path = (dir / g.entries.front().value("path", "")).string();
+    const std::string path = (dir / g.entries.front().path).string();
     const ImagePixels raw = readImagePixels(path);
     r.nonfinite = countNonfinite(raw.f);
     LoadedMap m = loadMap(path, LoadOptions{"strip", 1.0});
@@ -160,19 +117,19 @@ ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
   }
   r.cube = CubeMap(n);
   std::array<bool, 6> have{};
-  for (const json& e : g.entries) {
-    const std::string face = e.value("face", "");
+  for (const ManifestFile& e : g.entries) {
+    const std::string& face = e.face;
     int fi = -1;
     for (int k = 0; k < 6; ++k)
       if (face == faceName(k)) fi = k;
-    const std::string path = (dir / e.value("path", "")).string();
+    const std::string path = (dir / e.path).string();
     if (fi < 0) throw std::runtime_error(path + ": face '" + face + "' is not one of +X .. -Z");
     std::vector<float> rgb(size_t(n) * n * 3);
     if (g.format == "png") {
       const ImagePixels p = readImagePixels(path, OIIO::TypeDesc::UINT8);
       if (p.width != n || p.height != n || p.channels != 4)
         throw std::runtime_error(path + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " RGBA");
-      r.preset = ldrCustomPreset(e.value("encoding", "rgbm"), e.value("range", 1.0), e.value("gamma", 1.0));
+      r.preset = ldrCustomPreset(e.encoding.empty() ? "rgbm" : e.encoding, e.range, e.gamma);
       r.ldr = true;
       decodeLdr(p.bytes.data(), size_t(n) * n, r.preset, rgb.data());
     } else {
@@ -235,9 +192,8 @@ std::string texelName(const TexelId& t) {
 
 struct Context {
   fs::path dir;
-  json manifest;
-  EquirectImage img;
-  CubeMap native;                 // the input cube, when it came as one and nothing turned it
+  Manifest manifest;
+  Environment env;                 // as the bake resolved it (host/environment.h)
   reference::SourceTexels source;  // built on first use
   bool sourceReady = false;
   const VerifyOptions& opt;
@@ -246,7 +202,7 @@ struct Context {
 
   const reference::SourceTexels& src() {
     if (!sourceReady) {
-      source = native.size > 0 ? reference::sourceTexels(native) : reference::sourceTexels(img);
+      source = env.inputCube() ? reference::sourceTexels(env.cube) : reference::sourceTexels(env.image);
       sourceReady = true;
     }
     return source;
@@ -259,7 +215,7 @@ struct Context {
 // Compares every file group of one cube product level against its reference values.
 void checkCubeLevel(Context& cx, const std::string& product, int level, int n, const std::vector<TexelId>& ids,
                     const Truth& truth, double target) {
-  const auto groups = groupsOf(cx.manifest.at("files"), product, level);
+  const auto groups = groupsOf(cx.manifest.files, product, level);
   if (groups.empty()) cx.report.problems.push_back(product + (level >= 0 ? " level " + std::to_string(level) : "") + ": the manifest lists no files");
   for (const FileGroup& g : groups) {
     VerifyCheck c;
@@ -290,46 +246,45 @@ void checkCubeLevel(Context& cx, const std::string& product, int level, int n, c
 }
 
 void checkSpecular(Context& cx) {
-  const json& sp = cx.manifest["products"]["specular"];
-  const double target = sp.value("error_target", 0.01);
-  for (const json& lv : sp.at("levels")) {
-    const int level = lv.at("level").get<int>(), n = lv.at("face_size").get<int>();
-    const double alpha = lv.at("alpha").get<double>();
+  const ManifestSpecular& sp = *cx.manifest.products.specular;
+  for (const ManifestLevel& lv : sp.levels) {
+    const int level = lv.level, n = lv.face_size;
+    const double alpha = lv.alpha;
     const auto ids = reference::texelSubset(n, size_t(cx.opt.texels), 16);
     cx.say("specular level " + std::to_string(level) + ": reference on " + std::to_string(ids.size()) + " texels");
     Truth truth;
-    if (alpha == 0 && cx.native.size > 0) {
-      truth = reference::boxFilteredTexels(cx.native, n, ids);
+    if (alpha == 0 && cx.env.inputCube()) {
+      truth = reference::boxFilteredTexels(cx.env.cube, n, ids);
     } else if (alpha == 0) {
-      truth = reference::boxFilteredTexels(cx.img, n, ids);
+      truth = reference::boxFilteredTexels(cx.env.image, n, ids);
     } else {
       truth = reference::prefilteredTexels(cx.src(), n, alpha, ids);
     }
-    checkCubeLevel(cx, "specular", level, n, ids, truth, target);
+    checkCubeLevel(cx, "specular", level, n, ids, truth, sp.error_target);
   }
 }
 
 void checkIrradiance(Context& cx) {
-  const json& ir = cx.manifest["products"]["irradiance"];
-  const int n = ir.at("cube_size").get<int>();
+  const ManifestIrradiance& ir = *cx.manifest.products.irradiance;
+  const int n = ir.cube_size;
   const auto ids = reference::texelSubset(n, size_t(cx.opt.texels), 16);
   cx.say("irradiance: reference on " + std::to_string(ids.size()) + " texels");
   // The cosine lobe is the GGX lobe at alpha 1 (host/irradiance.h), and the reference normalises by the same sum.
   const Truth truth = reference::prefilteredTexels(cx.src(), n, 1.0, ids);
-  checkCubeLevel(cx, "irradiance", -1, n, ids, truth, ir.value("error_target", 0.01));
+  checkCubeLevel(cx, "irradiance", -1, n, ids, truth, ir.error_target);
 
-  if (!ir.contains("sh9")) return;
+  if (!ir.sh9_irradiance) return;
   VerifyCheck c;
   c.product = "sh9", c.files = "manifest: sh9.irradiance", c.measure = "max rel";
   try {
     const auto L = reference::projectSh9(cx.src());
     const double A[9] = {kPi, 2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4, kPi / 4, kPi / 4, kPi / 4, kPi / 4};
-    const json& E = ir["sh9"].at("irradiance");
+    const auto& E = *ir.sh9_irradiance;
     double scale = 0, worst = 0;
     for (int ch = 0; ch < 3; ++ch) scale = std::max(scale, std::fabs(A[0] * L[0][ch]));
     for (int b = 0; b < 9; ++b)
       for (int ch = 0; ch < 3; ++ch) {
-        const double d = std::fabs(E.at(b).at(ch).get<double>() - A[b] * L[b][ch]);
+        const double d = std::fabs(E[b][ch] - A[b] * L[b][ch]);
         if (d > worst) worst = d, c.worst_at = "E[" + std::to_string(b) + "]." + "rgb"[ch];
       }
     c.error = c.worst = scale > 0 ? worst / scale : worst;
@@ -343,10 +298,10 @@ void checkIrradiance(Context& cx) {
 }
 
 void checkDfg(Context& cx) {
-  const json& d = cx.manifest["products"]["dfg"];
-  const int size = d.at("size").get<int>();
-  const bool ms = d.value("variant", "") == "multiscatter";
-  const double target = d.contains("error") ? d["error"].value("error_target", 1e-3) : 1e-3;
+  const ManifestDfg& d = *cx.manifest.products.dfg;
+  const int size = d.size;
+  const bool ms = d.multiscatter;
+  const double target = d.error_target;
   // The four corners and a stratified grid of up to 8 x 8 texels.
   std::vector<std::pair<int, int>> ids{{0, 0}, {size - 1, 0}, {0, size - 1}, {size - 1, size - 1}};
   const int g = std::min(size, 8);
@@ -355,12 +310,12 @@ void checkDfg(Context& cx) {
   cx.say("dfg: reference on " + std::to_string(ids.size()) + " texels");
   std::vector<std::array<double, 2>> truth;
   for (auto [i, j] : ids) truth.push_back(reference::dfgTexel((i + 0.5) / size, (j + 0.5) / size, ms));
-  for (const json& f : cx.manifest.at("files")) {
-    if (f.value("product", "") != "dfg") continue;
+  for (const ManifestFile& f : cx.manifest.files) {
+    if (f.product != "dfg") continue;
     VerifyCheck c;
-    c.product = "dfg", c.files = f.value("path", "") + " (" + f.value("pixel", "") + ")", c.measure = "max abs";
+    c.product = "dfg", c.files = f.path + " (" + f.pixel + ")", c.measure = "max abs";
     try {
-      const ImagePixels p = readImagePixels((cx.dir / f.value("path", "")).string());
+      const ImagePixels p = readImagePixels((cx.dir / f.path).string());
       if (p.width != size || p.height != size || p.channels < 2) throw std::runtime_error(c.files + ": not a " + std::to_string(size) + "^2 table of 2+ channels");
       if (size_t k = countNonfinite(p.f)) cx.report.problems.push_back(c.files + ": " + std::to_string(k) + " non-finite values");
       for (size_t k = 0; k < ids.size(); ++k) {
@@ -372,7 +327,7 @@ void checkDfg(Context& cx) {
       }
       c.worst = c.error;
       c.compared = ids.size();
-      c.target = target + (f.value("pixel", "") == "uint16" ? 0.5 / 65535 : 0.0);
+      c.target = target + (f.pixel == "uint16" ? 0.5 / 65535 : 0.0);
       c.pass = std::isfinite(c.error) && c.error <= c.target;
     } catch (const std::exception& ex) {
       c.note = ex.what();
@@ -382,15 +337,14 @@ void checkDfg(Context& cx) {
 }
 
 void checkCdf(Context& cx) {
-  const json& cd = cx.manifest["products"]["cdf"];
-  const int width = cd.at("width").get<int>();
-  const bool compensated = cd.contains("mis_compensation") ? cd["mis_compensation"].get<bool>()
-                                                           : cd.value("weight", "").rfind("max(max(Y", 0) == 0;
+  const ManifestCdf& cd = *cx.manifest.products.cdf;
+  const int width = cd.width;
+  const bool compensated = cd.mis_compensation;
   cx.say("cdf: reference tables " + std::to_string(width) + "x" + std::to_string(width / 2));
-  const reference::CdfReference ref = reference::cdfTables(cdfGrid(cx.img, width), compensated);
+  const reference::CdfReference ref = reference::cdfTables(cdfGrid(cx.env.image, width), compensated);
   std::map<std::string, std::string> paths;
-  for (const json& f : cx.manifest.at("files"))
-    if (f.value("product", "") == "cdf" && f.value("format", "") == "exr") paths[f.value("array", "")] = f.value("path", "");
+  for (const ManifestFile& f : cx.manifest.files)
+    if (f.product == "cdf" && f.format == "exr") paths[f.array] = f.path;
   auto check = [&](const std::string& array, const std::vector<double>& want, bool relative) {
     VerifyCheck c;
     c.product = "cdf", c.files = paths.count(array) ? paths[array] : "cdf/" + array + ".exr";
@@ -452,6 +406,55 @@ void checkCdf(Context& cx) {
 
 }  // namespace
 
+namespace {
+
+// The input as the bake saw it, resolved as the bake resolves it (host/environment.h). False when the input's
+// content is not the baked one's: then nothing can be compared (the report says why).
+bool resolveInput(Context& cx, const fs::path& mpath) {
+  const ManifestInput& in = cx.manifest.input;
+  InputSpec spec;
+  std::unique_ptr<ClRuntime> cl;
+  if (in.procedural) {
+    cx.say("input: regenerating the procedural map on the OpenCL device");
+    cl = std::make_unique<ClRuntime>(cx.opt.device);
+    spec.is_procedural = true;
+    spec.procedural = *in.procedural;
+  } else {
+    spec.path = cx.opt.input.empty() ? in.path.value_or("") : cx.opt.input;
+    if (spec.path.empty()) throw VerifyError(mpath.string() + ": input.path is empty");
+    spec.layout = in.layout;
+    spec.scale = in.scale;
+    std::string h;
+    try {
+      h = inputContentHash(spec);
+    } catch (const std::exception& e) {
+      throw VerifyError(std::string(e.what()) + (cx.opt.input.empty() ? " (pass --input PATH if it moved)" : ""));
+    }
+    if (h != in.sha256) {
+      cx.report.problems.push_back(spec.path + ": its content (sha256 " + h.substr(0, 12) +
+                                   "...) is not the baked input's (" + in.sha256.substr(0, 12) +
+                                   "...): nothing can be compared");
+      return false;
+    }
+    cx.say("input: loading " + spec.path);
+  }
+  cx.env = resolveEnvironment(cl.get(), spec, in.rotation_deg, 0);
+  if (in.procedural && sha256Bytes(cx.env.image.rgb.data(), cx.env.image.rgb.size() * sizeof(float)) != in.sha256)
+    cx.report.notes.push_back("the regenerated procedural map's texels differ from the baked one's (another device's "
+                              "rounding): the reference is of the regenerated map");
+  return true;
+}
+
+Manifest manifestOf(const fs::path& mpath) {
+  try {
+    return readManifest(mpath.string());
+  } catch (const ManifestError& e) {
+    throw VerifyError(e.what());
+  }
+}
+
+}  // namespace
+
 VerifyReport verifyBake(const std::string& jobDir, const VerifyOptions& opt,
                         const std::function<void(const std::string&)>& progress) {
   fs::path dir = jobDir, mpath = dir / "manifest.json";
@@ -459,59 +462,15 @@ VerifyReport verifyBake(const std::string& jobDir, const VerifyOptions& opt,
   if (!fs::is_regular_file(mpath)) throw VerifyError(mpath.string() + ": no manifest (is " + jobDir + " a job's output folder?)");
   VerifyReport report;
   report.job_dir = dir.string();
-  Context cx{dir, readJson(mpath), {}, {}, {}, false, opt, report, progress};
-  const json& m = cx.manifest;
-  if (m.value("format_version", 0) != 1)
-    throw VerifyError(mpath.string() + ": format_version " + m.value("format_version", json(nullptr)).dump() +
-                      " (this envbake reads 1)");
-  if (!m.contains("files") || !m.contains("input") || !m.contains("products"))
-    throw VerifyError(mpath.string() + ": lacks files, input or products");
-
-  // Every listed file exists.
-  for (const json& f : m["files"])
-    if (!fs::is_regular_file(dir / f.value("path", ""))) report.problems.push_back(f.value("path", "?") + ": listed in the manifest but missing");
-
-  // The input, as the bake saw it.
-  const json& in = m["input"];
-  std::unique_ptr<ClRuntime> cl;
-  if (in.contains("procedural") && !in["procedural"].is_null()) {
-    cx.say("input: regenerating the procedural map on the OpenCL device");
-    cl = std::make_unique<ClRuntime>(opt.device);
-    cx.img = generateProcedural(*cl, proceduralFromJson(in["procedural"]));
-    sanitise(cx.img.rgb);
-    const std::string h = sha256Bytes(cx.img.rgb.data(), cx.img.rgb.size() * sizeof(float));
-    if (h != in.value("sha256", ""))
-      report.notes.push_back("the regenerated procedural map's texels differ from the baked one's (another device's "
-                             "rounding): the reference is of the regenerated map");
-  } else {
-    const std::string path = opt.input.empty() ? in.value("path", "") : opt.input;
-    if (path.empty()) throw VerifyError(mpath.string() + ": input.path is empty");
-    Job j;
-    j.input.path = path;
-    std::string h;
-    try {
-      h = inputContentHash(j);
-    } catch (const std::exception& e) {
-      throw VerifyError(std::string(e.what()) + (opt.input.empty() ? " (pass --input PATH if it moved)" : ""));
-    }
-    if (h != in.value("sha256", "")) {
-      report.problems.push_back(path + ": its content (sha256 " + h.substr(0, 12) + "...) is not the baked input's (" +
-                                in.value("sha256", "").substr(0, 12) + "...): nothing can be compared");
-      return report;
-    }
-    cx.say("input: loading " + path);
-    LoadedMap lm = loadMap(path, LoadOptions{in.value("layout", "auto"), in.value("scale", 1.0)});
-    cx.img = std::move(lm.image);
-    cx.native = std::move(lm.cube);
-  }
-  if (in.contains("yaw_deg")) cx.img.yaw_deg += in["yaw_deg"].value("rotation_deg", 0.0);
-  if (cx.img.yaw_deg != 0) cx.native = CubeMap();  // a turned cube input was baked through its equirect
-
-  const json& p = m["products"];
-  if (p.contains("specular")) checkSpecular(cx);
-  if (p.contains("irradiance")) checkIrradiance(cx);
-  if (p.contains("dfg")) checkDfg(cx);
-  if (p.contains("cdf")) checkCdf(cx);
+  Context cx{dir, manifestOf(mpath), {}, {}, false, opt, report, progress};
+  for (const ManifestFile& f : cx.manifest.files)
+    if (!fs::is_regular_file(dir / f.path)) report.problems.push_back(f.path + ": listed in the manifest but missing");
+  if (!resolveInput(cx, mpath)) return report;
+  const ManifestProducts& p = cx.manifest.products;
+  if (p.specular) checkSpecular(cx);
+  if (p.irradiance) checkIrradiance(cx);
+  if (p.dfg) checkDfg(cx);
+  if (p.cdf) checkCdf(cx);
   return report;
 }
 

@@ -1,0 +1,85 @@
+#include "environment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <stdexcept>
+
+#include "opencl_runtime.h"
+#include "procedural.h"
+#include "specular.h"
+
+namespace envbake {
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point& t) {
+  const auto now = std::chrono::steady_clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
+
+void readInput(ClRuntime* cl, const InputSpec& input, Environment& env) {
+  if (input.is_procedural) {
+    if (!cl) throw std::runtime_error("a procedural input needs an OpenCL device (internal error)");
+    std::lock_guard lock(cl->deviceMutex());
+    env.image = generateProcedural(*cl, input.procedural);
+    env.counts = sanitise(env.image.rgb);
+    return;
+  }
+  env.source = loadMap(input.path, LoadOptions{input.layout, input.scale});
+  env.image = std::move(env.source.image);
+  env.cube = std::move(env.source.cube);
+  env.counts = env.source.counts;
+  env.warnings = std::move(env.source.warnings);
+  env.source.image = EquirectImage();
+  env.source.cube = CubeMap();
+}
+
+void chooseCubeSize(int requested, Environment& env) {
+  if (requested > 0) {
+    env.cube_size = requested;
+    env.cube_size_rule = CubeSizeRule::Requested;
+  } else if (env.source.cube_face_size > 0) {
+    env.cube_size = std::min(env.source.cube_face_size, kMaxCubeSize);
+    env.cube_size_rule = CubeSizeRule::InputCube;
+  } else {
+    env.cube_size = autoCubeSize(env.image.width);
+    env.cube_size_rule = CubeSizeRule::SourceWidth;
+  }
+}
+
+}  // namespace
+
+Environment resolveEnvironment(ClRuntime* cl, const InputSpec& input, double rotationDeg, int requestedCubeSize) {
+  Environment env;
+  auto t = std::chrono::steady_clock::now();
+  readInput(cl, input, env);
+  env.read_ms = msSince(t);
+  env.file_yaw_deg = env.image.yaw_deg;
+  env.image.yaw_deg += rotationDeg;
+  env.stats = computeStats(env.image);
+  if (env.stats.max_luminance == 0) env.warnings.push_back("the environment is black: every output is 0");
+  env.stats_ms = msSince(t);
+  if (env.cube.size > 0 && env.image.yaw_deg != 0) {
+    env.cube = CubeMap();
+    env.warnings.push_back("rotation_deg turns a cube input, so it is read through an equirect 4 x its face size "
+                           "wide: a sun's energy moves by up to a texel (bake unrotated to keep it exact)");
+  }
+  chooseCubeSize(requestedCubeSize, env);
+  return env;
+}
+
+std::string cubeSizeRuleText(const Environment& env) {
+  switch (env.cube_size_rule) {
+    case CubeSizeRule::InputCube: return "the input cube's face size";
+    case CubeSizeRule::SourceWidth:
+      return "largest power of two N with N <= source width / pi (" + std::to_string(env.image.width) +
+             " / pi): face-centre texels (2/N rad) not finer than the source's (2 pi/W rad)";
+    case CubeSizeRule::Requested: break;
+  }
+  return "";
+}
+
+}  // namespace envbake

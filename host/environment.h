@@ -1,0 +1,50 @@
+// The environment every product reads, resolved once per job and the same way for bake, chart and verify:
+//   1. the map, read (host/map_loader.h) or generated on the device (host/procedural.h), its NaN, Inf and negative
+//      texels sanitised and counted;
+//   2. its yaw: the file's own convention (OpenEXR latlong: -90 degrees) plus the job's rotation_deg;
+//   3. the input cube, kept when the map came as one and nothing turns it: the specular and irradiance products
+//      then read its own texels, at any face size (host/cube_resample.h); a turned cube is read through its
+//      equirect, four times the face size wide;
+//   4. the level-0 face size: cube_size when the job sets it, else the input cube's face size (at most 4096), else
+//      the largest power of two not finer than the source (autoCubeSize).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "cube_map.h"
+#include "equirect_image.h"
+#include "job_schema.h"
+#include "map_loader.h"
+#include "map_stats.h"
+
+namespace envbake {
+
+class ClRuntime;
+
+enum class CubeSizeRule { Requested, InputCube, SourceWidth };
+
+struct Environment {
+  EquirectImage image;        // the map as an equirect, its yaw applied
+  CubeMap cube;               // the input cube as read, when the map came as one and is not turned; else empty
+  LoadedMap source;           // what was read: format, layout, cube face size and arrangement (its images moved out)
+  double file_yaw_deg = 0;    // the yaw of the file's own convention
+  SanitiseCounts counts;
+  MapStats stats;
+  int cube_size = 0;          // the level-0 face size
+  CubeSizeRule cube_size_rule = CubeSizeRule::Requested;
+  std::vector<std::string> warnings;
+  double read_ms = 0, stats_ms = 0;  // reading or generating; the statistics
+
+  const CubeMap* inputCube() const { return cube.size > 0 ? &cube : nullptr; }
+};
+
+// The largest level-0 face size envbake bakes.
+constexpr int kMaxCubeSize = 4096;
+
+// cl is used only to generate a procedural input (under its device lock). requestedCubeSize 0 means auto.
+Environment resolveEnvironment(ClRuntime* cl, const InputSpec& input, double rotationDeg, int requestedCubeSize);
+
+// The rule of step 4, in words, for the manifest.
+std::string cubeSizeRuleText(const Environment& env);
+
+}  // namespace envbake
