@@ -1,0 +1,90 @@
+// host/specular_plan.cpp: the level planner on its own, without a device: the roughness mapping, the face sizes,
+// level 0's method, forced methods and sample counts, the error estimate against the target, and the quadrature
+// level never finer than the pyramid's base nor coarser than 8.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "specular_plan.h"
+
+using namespace envbake;
+
+namespace {
+
+BrightSplitSummary remainder(double cv) {
+  BrightSplitSummary b;
+  b.remainder_cv = cv;
+  return b;
+}
+
+}  // namespace
+
+TEST(SpecularPlan, LevelsMapRoughnessLinearlyAndHalveTheFaces) {
+  const auto plans = planSpecularLevels(256, 6, 256, remainder(1.0), SpecularSettings{});
+  ASSERT_EQ(plans.size(), 6u);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(plans[k].level, k);
+    EXPECT_EQ(plans[k].face_size, 256 >> k);
+    EXPECT_DOUBLE_EQ(plans[k].roughness, k / 5.0);
+    EXPECT_DOUBLE_EQ(plans[k].alpha, plans[k].roughness * plans[k].roughness);
+  }
+  EXPECT_EQ(plans[0].method, "footprint");
+  EXPECT_EQ(planSpecularLevels(4, 1, 32, remainder(1.0), SpecularSettings{})[0].roughness, 0.0);  // one level
+  EXPECT_EQ(planSpecularLevels(4, 5, 32, remainder(1.0), SpecularSettings{})[4].face_size, 1);   // never below 1
+}
+
+TEST(SpecularPlan, EveryAutoLevelMeetsTheTarget) {
+  for (double cv : {0.0, 0.5, 2.0, 8.0})
+    for (double target : {0.003, 0.01, 0.03}) {
+      SpecularSettings s;
+      s.error_target = target;
+      for (const LevelPlan& p : planSpecularLevels(256, 6, 256, remainder(cv), s)) {
+        if (p.level == 0) continue;
+        EXPECT_TRUE(p.method == "fis" || p.method == "quadrature") << p.method;
+        EXPECT_LE(p.estimated_error, target) << "cv " << cv << " target " << target << " level " << p.level;
+        if (p.method == "quadrature") {
+          EXPECT_GE(p.quadrature_face_size, 8);
+          EXPECT_LE(p.quadrature_face_size, 256);
+        } else {
+          EXPECT_GE(p.samples, 32);
+          EXPECT_LE(p.samples, 4096);
+        }
+      }
+    }
+}
+
+TEST(SpecularPlan, AFlatRemainderNeedsFewerDrawsThanAContrastyOne) {
+  SpecularSettings fis;
+  fis.method = "fis";
+  const auto flat = planSpecularLevels(128, 5, 128, remainder(0.2), fis);
+  const auto contrasty = planSpecularLevels(128, 5, 128, remainder(4.0), fis);
+  for (int k = 1; k < 5; ++k) EXPECT_LT(flat[k].samples, contrasty[k].samples) << "level " << k;
+}
+
+TEST(SpecularPlan, ForcedMethodsAndSamplesAreObeyed) {
+  SpecularSettings quad;
+  quad.method = "quadrature";
+  for (const LevelPlan& p : planSpecularLevels(64, 4, 64, remainder(1.0), quad)) {
+    if (p.level > 0) EXPECT_EQ(p.method, "quadrature");
+  }
+  SpecularSettings samples;
+  samples.samples = 512;
+  for (const LevelPlan& p : planSpecularLevels(64, 4, 64, remainder(1.0), samples))
+    if (p.level > 0) {
+      EXPECT_EQ(p.method, "fis");
+      EXPECT_EQ(p.samples, 512);
+    }
+}
+
+TEST(SpecularPlan, TheQuadratureLevelStaysInsideThePyramid) {
+  // A small base: the quadrature level can be no finer than it, even where the target wants finer.
+  SpecularSettings s;
+  s.method = "quadrature";
+  s.error_target = 1e-4;
+  for (const LevelPlan& p : planSpecularLevels(32, 3, 32, remainder(1.0), s)) {
+    if (p.level > 0) EXPECT_LE(p.quadrature_face_size, 32);
+  }
+  // The roughest level of a big cube needs only a coarse level.
+  const auto plans = planSpecularLevels(512, 7, 512, remainder(1.0), s);
+  EXPECT_LT(plans.back().quadrature_face_size, 512);
+}
