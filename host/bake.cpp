@@ -55,7 +55,8 @@ json sourceJson(const Job& job, const Environment& env) {
     in["cube_face_size"] = m.cube_face_size;
     in["cube_layout"] = m.cube_layout;
     in["resampled_to"] = "an equirect " + std::to_string(env.image.width) + "x" + std::to_string(env.image.height) +
-                         " (4 x the face size), which every product reads";
+                         " (4 x the face size) for the CDFs and a turned cube; the specular and irradiance products "
+                         "read the cube's own texels unless it is turned";
   }
   if (job.input.scale != 1.0) in["scale"] = job.input.scale;
   if (!m.envmap.empty()) in["envmap"] = m.envmap;

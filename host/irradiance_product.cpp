@@ -58,6 +58,8 @@ json sectionJson(const IrradianceSettings& is, const IrradianceResult& ir) {
           {"method", "GGX prefiltering at alpha 1 (the cosine lobe): exact bright texels + quadrature over every "
                      "texel of a 32^2-per-face level of the remainder"},
           {"bright_texels", ir.bright_texels},
+          {"preparation", ir.shared_preparation ? "the specular chain's: its bright texels and its pyramid's 32^2 level"
+                                                : "its own: a bright-texel split and a 32^2-per-face remainder cube"},
           {"error_target", 0.01},
           {"error", {{"estimated_rel_rmse", 3e-4},
                      {"basis", "measured against the brute-force reference on the eight real maps and suns of "

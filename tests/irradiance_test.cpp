@@ -71,3 +71,24 @@ TEST(Irradiance, SingleSunShowsSh9OvershootAndNegativeLobe) {
   EXPECT_GE(r.sh_error_windowed.most_negative, 0.0);
   EXPECT_GT(r.window_cutoff, 1.0);
 }
+
+// When a job bakes both, the irradiance pass filters the specular chain's prepared source (its bright texels and the
+// 32^2 level of its pyramid) instead of preparing its own: the same accuracy against the reference, less work.
+TEST(Irradiance, TheSpecularPreparationServesItEquallyWell) {
+  for (const std::string& name : {std::string("pedestrian_overpass_512.hdr"), std::string("st_fagans_interior_512.hdr"),
+                                  std::string("venice_sunset_512.hdr")}) {
+    const EquirectImage img = loadMap(dataMap(name)).image;
+    const SpecularSettings ss;
+    const SpecularSource src = prepareSpecularSource(runtime(), img, 128, brightThresholdOverMean(ss), maxBrightTexels(128));
+    ASSERT_TRUE(irradianceCanShare(src));
+    const IrradianceResult own = bakeIrradiance(runtime(), img, {}), shared = bakeIrradiance(runtime(), img, {}, nullptr, &src);
+    EXPECT_FALSE(own.shared_preparation);
+    EXPECT_TRUE(shared.shared_preparation);
+    const std::vector<double> ref = reference::irradianceCube(reference::sourceTexels(img), own.cube.size);
+    const ErrorStats eo = compareLuminance(own.cube.rgb, ref, 0.01), es = compareLuminance(shared.cube.rgb, ref, 0.01);
+    std::printf("[ measured ] irradiance %s: own preparation relRMSE %.4f%% (%.0f ms), shared %.4f%% (%.0f ms)\n",
+                name.c_str(), 100 * eo.rel_rmse, own.cube_ms, 100 * es.rel_rmse, shared.cube_ms);
+    EXPECT_LE(es.rel_rmse, 0.005) << name;
+    EXPECT_LE(std::fabs(es.rel_rmse - eo.rel_rmse), 1e-4) << name;
+  }
+}

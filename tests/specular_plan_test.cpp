@@ -65,7 +65,8 @@ TEST(SpecularPlan, ForcedMethodsAndSamplesAreObeyed) {
   SpecularSettings quad;
   quad.method = "quadrature";
   for (const LevelPlan& p : planSpecularLevels(64, 4, 64, remainder(1.0), quad)) {
-    if (p.level > 0) EXPECT_EQ(p.method, "quadrature");
+    if (p.level == 0) continue;
+    EXPECT_EQ(p.method, "quadrature");
   }
   SpecularSettings samples;
   samples.samples = 512;
@@ -82,7 +83,8 @@ TEST(SpecularPlan, TheQuadratureLevelStaysInsideThePyramid) {
   s.method = "quadrature";
   s.error_target = 1e-4;
   for (const LevelPlan& p : planSpecularLevels(32, 3, 32, remainder(1.0), s)) {
-    if (p.level > 0) EXPECT_LE(p.quadrature_face_size, 32);
+    if (p.level == 0) continue;
+    EXPECT_LE(p.quadrature_face_size, 32);
   }
   // The roughest level of a big cube needs only a coarse level.
   const auto plans = planSpecularLevels(512, 7, 512, remainder(1.0), s);
