@@ -42,7 +42,9 @@ void chooseCubeSize(int requested, Environment& env) {
     env.cube_size = requested;
     env.cube_size_rule = CubeSizeRule::Requested;
   } else if (env.source.cube_face_size > 0) {
-    env.cube_size = std::min(env.source.cube_face_size, kMaxCubeSize);
+    int n = 1;
+    while (n * 2 <= std::min(env.source.cube_face_size, kMaxCubeSize)) n *= 2;
+    env.cube_size = n;
     env.cube_size_rule = CubeSizeRule::InputCube;
   } else {
     env.cube_size = autoCubeSize(env.image.width);
@@ -73,7 +75,11 @@ Environment resolveEnvironment(ClRuntime* cl, const InputSpec& input, double rot
 
 std::string cubeSizeRuleText(const Environment& env) {
   switch (env.cube_size_rule) {
-    case CubeSizeRule::InputCube: return "the input cube's face size";
+    case CubeSizeRule::InputCube:
+      return env.cube_size == env.source.cube_face_size
+                 ? "the input cube's face size"
+                 : "the largest power of two not above the input cube's face size (" +
+                       std::to_string(env.source.cube_face_size) + ")";
     case CubeSizeRule::SourceWidth:
       return "largest power of two N with N <= source width / pi (" + std::to_string(env.image.width) +
              " / pi): face-centre texels (2/N rad) not finer than the source's (2 pi/W rad)";

@@ -5,8 +5,9 @@
 //   3. the input cube, kept when the map came as one and nothing turns it: the specular and irradiance products
 //      then read its own texels, at any face size (host/cube_resample.h); a turned cube is read through its
 //      equirect, four times the face size wide;
-//   4. the level-0 face size: cube_size when the job sets it, else the input cube's face size (at most 4096), else
-//      the largest power of two not finer than the source (autoCubeSize).
+//   4. the level-0 face size: cube_size when the job sets it, else the largest power of two not above the input
+//      cube's face size (its own size when that is one; at most 4096), else the largest power of two not finer than
+//      the source (autoCubeSize).
 #pragma once
 #include <string>
 #include <vector>

@@ -3,7 +3,9 @@
 // and the black-map warning. Verify and bake agreeing on a cube input end to end: tests/cube_input_test.cpp.
 #include <gtest/gtest.h>
 
+#include "conventions.h"
 #include "environment.h"
+#include "exr_writer.h"
 #include "specular.h"
 #include "test_support.h"
 
@@ -49,6 +51,20 @@ TEST(Environment, ACubeInputIsKeptUnlessTurned) {
   EXPECT_EQ(turned.inputCube(), nullptr);
   EXPECT_EQ(turned.cube_size, 64);  // still the input cube's face size
   EXPECT_TRUE(hasWarning(turned, "rotation_deg turns a cube input"));
+}
+
+TEST(Environment, ACubeInputOfAnyFaceSizeGetsAPowerOfTwo) {
+  const auto dir = scratchFolder("env_faces_96");
+  CubeMap cube(96);
+  for (float& v : cube.rgb) v = 0.5f;
+  for (int f = 0; f < 6; ++f)
+    writeExrRgb((dir / ("c_" + std::string(faceFileSuffix(f)) + ".exr")).string(), 96, 96, cube.at(f, 0, 0), {});
+  InputSpec in;
+  in.path = (dir / "c_{face}.exr").string();
+  const Environment env = resolveEnvironment(nullptr, in, 0, 0);
+  EXPECT_EQ(env.cube.size, 96);
+  EXPECT_EQ(env.cube_size, 64);  // not above the input, and a power of two the pyramid can halve down to 1
+  EXPECT_NE(cubeSizeRuleText(env).find("(96)"), std::string::npos);
 }
 
 TEST(Environment, TheFileConventionAndTheRotationAddUp) {
