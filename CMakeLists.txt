@@ -21,6 +21,7 @@ find_package(OpenEXR REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(glm CONFIG REQUIRED)  # Debian's libglm-dev: /usr/share/cmake/glm, target glm::glm
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -50,7 +51,7 @@ target_compile_definitions(envbake_lib PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
   ENVBAKE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(envbake_lib PUBLIC OpenCL::OpenCL OpenImageIO::OpenImageIO OpenEXR::OpenEXR
-  yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
+  yaml-cpp nlohmann_json::nlohmann_json glm::glm OpenSSL::Crypto Threads::Threads)
 
 add_executable(envbake host/main.cpp)
 target_link_libraries(envbake PRIVATE envbake_lib CLI11::CLI11)
