@@ -96,7 +96,7 @@ BrightSplit splitBrightTexels(const CubeMap& cube, double thresholdOverMean, siz
       size_t(6) * n * n, [&](size_t k) { return omega[k % (size_t(n) * n)]; },
       [&](size_t k) {
         const int f = int(k / (size_t(n) * n)), j = int(k / n % n), i = int(k % n);
-        return normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+        return glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
       },
       [&](size_t k) { return &cube.rgb[3 * k]; }, thresholdOverMean, maxTexels);
 }

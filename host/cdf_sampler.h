@@ -28,7 +28,7 @@ class EnvironmentSampler {
                                     const std::string& aliasProbability = "", const std::string& aliasIndex = "");
 
   struct Sample {
-    Vec3 dir;
+    Vec3 dir = Vec3(0);
     double pdf = 0;  // per unit solid angle
   };
   Sample sample(double u1, double u2) const;

@@ -1,10 +1,11 @@
 #include "conventions.h"
 
 #include <cmath>
+// GLM's rotateY lives in an extension GLM calls experimental; its formula is ours, term for term.
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/rotate_vector.hpp>
 
 namespace envbake {
-
-Vec3 normalize(Vec3 v) { return (1.0 / std::sqrt(dot(v, v))) * v; }
 
 std::string_view faceName(int face) {
   static constexpr std::array<std::string_view, 6> names{"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
@@ -56,7 +57,7 @@ Vec3 equirectDirection(double u, double v) {
 }
 
 UV directionToEquirect(Vec3 d) {
-  d = normalize(d);
+  d = glm::normalize(d);
   double u = 0.5 + std::atan2(d.z, d.x) / (2.0 * kPi);
   if (u >= 1.0) u -= 1.0;
   return {u, std::acos(std::fmax(-1.0, std::fmin(1.0, d.y))) / kPi};
@@ -66,9 +67,8 @@ double equirectRowSolidAngle(int row, int width, int height) {
   return (2.0 * kPi / width) * (std::cos(kPi * row / height) - std::cos(kPi * (row + 1) / height));
 }
 
-Vec3 rotateY(Vec3 d, double psiDeg) {
-  const double p = psiDeg * kPi / 180.0, c = std::cos(p), s = std::sin(p);
-  return {c * d.x + s * d.z, d.y, -s * d.x + c * d.z};
-}
+// (x, y, z) -> (x cos p + z sin p, y, -x sin p + z cos p). The angle is psi pi / 180, not glm::radians (which
+// multiplies by a rounded pi / 180 and can differ in the last bit).
+Vec3 rotateY(Vec3 d, double psiDeg) { return glm::rotateY(d, psiDeg * kPi / 180.0); }
 
 }  // namespace envbake

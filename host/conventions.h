@@ -5,16 +5,16 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 #include <string_view>
 
 namespace envbake {
 
-struct Vec3 {
-  double x = 0, y = 0, z = 0;
-};
-inline Vec3 operator*(double s, Vec3 v) { return {s * v.x, s * v.y, s * v.z}; }
-inline double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3 normalize(Vec3 v);
+// Directions are GLM double vectors, with GLM's dot, normalize and length (glm/geometric.hpp). GLM's normalize
+// is v * (1 / sqrt(dot(v, v))) and its dot (x x' + y y') + z z': the roundings of the hand-written versions they
+// replaced. A default-constructed dvec3 is uninitialised (GLM's default): write Vec3(0) for zero.
+using Vec3 = glm::dvec3;
 
 constexpr double kPi = 3.14159265358979323846;
 

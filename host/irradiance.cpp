@@ -30,7 +30,7 @@ ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const size_t t = cube.texelIndex(f, i, j);
-        const auto v = sh9Irradiance(e, normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n))), window);
+        const auto v = sh9Irradiance(e, glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n))), window);
         for (double x : v) mostNeg = std::min(mostNeg, x);
         const float* c = cube.at(f, i, j);
         ysh[t] = luminance(v[0], v[1], v[2]);

@@ -68,7 +68,7 @@ Sh9 projectSh9(const CubeMap& cube) {
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const std::array<double, 9> y = sh9Basis(normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n))));
+        const std::array<double, 9> y = sh9Basis(glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n))));
         const double omega = cubeTexelSolidAngle(i, j, n);
         const float* p = cube.at(f, i, j);
         for (int b = 0; b < 9; ++b)

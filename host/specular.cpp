@@ -63,7 +63,7 @@ std::vector<cl_float4> texelTable(int n) {
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const Vec3 d = normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+        const Vec3 d = glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
         t.push_back({{float(d.x), float(d.y), float(d.z), float(cubeTexelSolidAngle(i, j, n))}});
       }
   return t;

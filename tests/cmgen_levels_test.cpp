@@ -44,7 +44,7 @@ TEST(CmgenLevels, FacesAreRemappedOntoOurConvention) {
       std::vector<float> rgb(size_t(n) * n * 3);
       for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
-          const Vec3 c = normalize(cubeDirection(f, texelCoord(x, n), texelCoord(y, n)));
+          const Vec3 c = glm::normalize(cubeDirection(f, texelCoord(x, n), texelCoord(y, n)));
           const auto v = colourOf({c.z, c.y, c.x});
           for (int ch = 0; ch < 3; ++ch) rgb[(size_t(y) * n + x) * 3 + ch] = v[ch];
         }
@@ -60,7 +60,7 @@ TEST(CmgenLevels, FacesAreRemappedOntoOurConvention) {
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const auto want = colourOf(normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n))));
+        const auto want = colourOf(glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n))));
         const float* got = levels[0].cube.at(f, i, j);
         for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, double(std::fabs(got[ch] - want[ch])));
       }

@@ -22,7 +22,7 @@ const CubeLayout kAllLayouts[] = {CubeLayout::HorizontalCross, CubeLayout::Verti
                                   CubeLayout::VerticalStrip, CubeLayout::HorizontalStrip};
 
 Vec3 texelDir(int face, int i, int j, int n) {
-  return normalize(cubeDirection(face, texelCoord(i, n), texelCoord(j, n)));
+  return glm::normalize(cubeDirection(face, texelCoord(i, n), texelCoord(j, n)));
 }
 
 // A cube whose texels hold their own (unit) direction as rgb.
@@ -199,7 +199,7 @@ TEST(CubeLayouts, OpenExrWorldFrameIsOurs) {
     for (double v : {0.05, 0.3, 0.5, 0.8}) {
       const Vec3 e = exrLatLongDirection(u, v);
       const Vec3 o = equirectDirection(std::fmod(u + 0.25, 1.0), v);
-      EXPECT_NEAR(dot(e, o), 1.0, 1e-12) << u << " " << v;
+      EXPECT_NEAR(glm::dot(e, o), 1.0, 1e-12) << u << " " << v;
     }
   // +Y at the top, +Z at the centre column, +X a quarter width in from the left.
   EXPECT_NEAR(exrLatLongDirection(0.5, 0.0).y, 1.0, 1e-12);
@@ -223,8 +223,8 @@ TEST(CubeLayouts, ExrCubeStripMatchesImfEnvmapPixelByPixel) {
             const int exrFace = int(p[0]);
             const ExrV2 pif{p[1], p[2]};
             ASSERT_EQ(exrFace, f) << "texel (" << f << "," << i << "," << j << ") n=" << n;
-            const Vec3 de = normalize(exrDirection(exrFace, n, pif));
-            minDot = std::min(minDot, dot(de, texelDir(f, i, j, n)));
+            const Vec3 de = glm::normalize(exrDirection(exrFace, n, pif));
+            minDot = std::min(minDot, glm::dot(de, texelDir(f, i, j, n)));
             // Away from the face's rim OpenEXR's direction lies strictly inside one of our texels: this one.
             if (pif.x > 0 && pif.x < n - 1 && pif.y > 0 && pif.y < n - 1) {
               const FaceCoord fc = directionToFace(de);
@@ -268,7 +268,7 @@ TEST(CubeLayouts, ExrCubeStripSeveralPixelsByHand) {
         if (int(pos.x) == X && int(pos.y) == Y) found = {double(pxx), double(py)};
       }
     ASSERT_GE(found.x, 0);
-    const Vec3 de = normalize(exrDirection(px.face, n, found));
+    const Vec3 de = glm::normalize(exrDirection(px.face, n, found));
     const CubeMap cube = cubeFromLayout(img, n, 6 * n, CubeLayout::ExrCubeStrip);
     int hits = 0;
     for (int f = 0; f < 6; ++f)
@@ -276,7 +276,7 @@ TEST(CubeLayouts, ExrCubeStripSeveralPixelsByHand) {
         for (int i = 0; i < n; ++i)
           if (cube.at(f, i, j)[0] == 1.0f) {
             ++hits;
-            EXPECT_GT(dot(de, texelDir(f, i, j, n)), 0.9999)
+            EXPECT_GT(glm::dot(de, texelDir(f, i, j, n)), 0.9999)
                 << "pixel face " << px.face << " (" << px.x << "," << px.y << ") -> texel " << f << " (" << i << ","
                 << j << ")";
           }
@@ -295,12 +295,12 @@ void checkCross(CubeLayout layout, int cols, int rows, const int cell[6][2], int
   ASSERT_EQ(h, rows * n);
   auto dirAt = [&](int x, int y) {
     const float* p = &img[(size_t(y) * w + x) * 3];
-    return Vec3{p[0], p[1], p[2]};
+    return Vec3(p[0], p[1], p[2]);
   };
   const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (int f = 0; f < 6; ++f) {
     const Vec3 c = dirAt(cell[f][0] * n + n / 2, cell[f][1] * n + n / 2);  // n odd: the centre texel
-    EXPECT_NEAR(dot(c, axes[f]), 1.0, 1e-6) << cubeLayoutName(layout) << " face " << faceName(f);
+    EXPECT_NEAR(glm::dot(c, axes[f]), 1.0, 1e-6) << cubeLayoutName(layout) << " face " << faceName(f);
   }
   auto inCross = [&](int x, int y) {
     const int cx = x / n, cy = y / n;
@@ -319,7 +319,7 @@ void checkCross(CubeLayout layout, int cols, int rows, const int cell[6][2], int
         if (x2 >= w || y2 >= h || !inCross(x2, y2)) continue;
         const bool seam = (x2 / n != x / n) || (y2 / n != y / n);
         seamPairs += seam;
-        EXPECT_GT(dot(dirAt(x, y), dirAt(x2, y2)), minDot)
+        EXPECT_GT(glm::dot(dirAt(x, y), dirAt(x2, y2)), minDot)
             << cubeLayoutName(layout) << " pixels (" << x << "," << y << ") (" << x2 << "," << y2 << ")"
             << (seam ? " across a cell edge" : "");
       }
@@ -347,9 +347,9 @@ TEST(CubeLayouts, HorizontalCrossCentresAndSeams) {
     const float* pzEdge = &img[(size_t(y) * w + 2 * n - 1) * 3];
     EXPECT_EQ(right[0], cube.at(PX, 0, k)[0]);
     EXPECT_EQ(pzEdge[0], cube.at(PZ, n - 1, k)[0]);
-    EXPECT_GT(dot(texelDir(PX, 0, k, n), texelDir(PZ, n - 1, k, n)), std::cos(2.5 / n));
+    EXPECT_GT(glm::dot(texelDir(PX, 0, k, n), texelDir(PZ, n - 1, k, n)), std::cos(2.5 / n));
     const Vec3 nzRight = texelDir(NZ, n - 1, k, n), nxLeft = texelDir(NX, 0, k, n);
-    EXPECT_GT(dot(nzRight, nxLeft), std::cos(2.5 / n));
+    EXPECT_GT(glm::dot(nzRight, nxLeft), std::cos(2.5 / n));
     const float* a = &img[(size_t(y) * w + 4 * n - 1) * 3];
     const float* b = &img[(size_t(y) * w + 0) * 3];
     EXPECT_GT(a[0] * b[0] + a[1] * b[1] + a[2] * b[2], std::cos(2.5 / n));
@@ -491,8 +491,8 @@ TEST(CubeLayouts, CubeToEquirectOfDirectionsGivesDirections) {
     for (int i = 0; i < eq.width; ++i) {
       const Vec3 want = equirectDirection((i + 0.5) / eq.width, (j + 0.5) / eq.height);
       const float* p = eq.at(i, j);
-      const Vec3 got = normalize(Vec3{p[0], p[1], p[2]});
-      const double ang = std::acos(std::clamp(dot(got, want), -1.0, 1.0));
+      const Vec3 got = glm::normalize(Vec3(p[0], p[1], p[2]));
+      const double ang = std::acos(std::clamp(glm::dot(got, want), -1.0, 1.0));
       worst = std::max(worst, ang);
       sum += ang;
     }

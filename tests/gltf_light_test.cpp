@@ -184,18 +184,18 @@ TEST(GltfLight, SignFlipsExactlyTheOddMTerms) {
 }
 
 TEST(GltfLight, BabylonEvaluationMatchesOurIrradiance) {
-  const Vec3 d = normalize({0.3, 0.8, 0.52});
+  const Vec3 d = glm::normalize(Vec3(0.3, 0.8, 0.52));
   const std::array<double, 3> phi = {1.0, 0.5, 0.25};
   const Sh9Rgb e = directionalE(d, phi);
   const double intensity = 2.0;
   const ordered_json doc = ordered_json::parse(gltfLightJson("sun", e, 64, threeLevels(), intensity).dump());
   const auto& coeffs = doc["extensions"]["EXT_lights_image_based"]["lights"][0]["irradianceCoefficients"];
   for (Vec3 n : kNormals) {
-    n = normalize(n);
+    n = glm::normalize(n);
     const auto ours = evalOurs(e, n);
     const auto babylon = evalBabylon(coeffs, intensity, n);
     // Closed form of the SH9 irradiance of a directional light: sum_l A_l (2l+1)/(4 pi) P_l(n.d) phi / pi.
-    const double t = dot(n, d);
+    const double t = glm::dot(n, d);
     const double closed = (kPi * 1 + 2 * kPi / 3 * 3 * t + kPi / 4 * 5 * 0.5 * (3 * t * t - 1)) / (4 * kPi) / kPi;
     for (int c = 0; c < 3; ++c) {
       EXPECT_NEAR(babylon[c], intensity * ours[c], 1e-12);
@@ -236,11 +236,11 @@ TEST(GltfLight, MirrorXForSpecFlippedFaces) {
   const Sh9Rgb net = toBabylonShSigns(mirrorShX(e));
   for (int i = 0; i < 9; ++i) EXPECT_EQ(net[i][0], (i == 1 || i == 4 || i == 5) ? -e[i][0] : e[i][0]) << i;
   // Babylon puts a glTF direction n at (-x, y, z); the mirrored coefficients there give our irradiance at n.
-  const Sh9Rgb sun = directionalE(normalize({0.3, 0.8, 0.52}), {1, 1, 1});
+  const Sh9Rgb sun = directionalE(glm::normalize(Vec3(0.3, 0.8, 0.52)), {1, 1, 1});
   ordered_json coeffs = ordered_json::array();
   for (const auto& c : toBabylonShSigns(mirrorShX(sun))) coeffs.push_back({c[0], c[1], c[2]});
   for (Vec3 n : kNormals) {
-    n = normalize(n);
+    n = glm::normalize(n);
     EXPECT_NEAR(evalBabylon(coeffs, 1.0, {-n.x, n.y, n.z})[0], evalOurs(sun, n)[0], 1e-12);
   }
 }

@@ -282,7 +282,7 @@ TEST(Preview, IrradianceOnly) {
 TEST(Preview, LogAverageIsWeightedBySolidAngle) {
   // log Y = 3 y^4: the sphere mean of y^4 is 1/5, so Yavg = e^0.6 = 1.822 (a plain texel mean would give 1.717).
   const CubeMap c = cubeOf(32, [](int face, int i, int j) {
-    const Vec3 d = normalize(cubeDirection(face, texelCoord(i, 32), texelCoord(j, 32)));
+    const Vec3 d = glm::normalize(cubeDirection(face, texelCoord(i, 32), texelCoord(j, 32)));
     const float y = float(std::exp(3 * std::pow(d.y, 4)));
     return Colour{y, y, y};
   });
@@ -409,10 +409,10 @@ TEST(Preview, WritesThePng) {
 
 TEST(Preview, RenderTime) {
   // A 256 cube with 6 levels (256 ... 8), a 32 irradiance cube and a 128 LUT: a smooth sky and a sun.
-  const Vec3 sun = normalize({0.3, 0.8, 0.5});
+  const Vec3 sun = glm::normalize(Vec3(0.3, 0.8, 0.5));
   auto sky = [&](int face, int i, int j, int n) {
-    const Vec3 d = normalize(cubeDirection(face, texelCoord(i, n), texelCoord(j, n)));
-    const double s = std::pow(std::max(0.0, dot(d, sun)), 200.0) * 1e4;
+    const Vec3 d = glm::normalize(cubeDirection(face, texelCoord(i, n), texelCoord(j, n)));
+    const double s = std::pow(std::max(0.0, glm::dot(d, sun)), 200.0) * 1e4;
     const float up = float(std::max(0.0, d.y));
     return Colour{float(0.2 + 0.3 * up + s), float(0.3 + 0.4 * up + s), float(0.5 + 0.6 * up + s)};
   };

@@ -152,7 +152,7 @@ SourceWindow sourceWindow(const EquirectImage& src, int n, const TexelId& t) {
   std::vector<double> phis;
   double vmin = 1, vmax = 0;
   auto visit = [&](double a, double b) {
-    const UV uv = directionToEquirect(rotateY(normalize(cubeDirection(t.face, a, b)), -src.yaw_deg));
+    const UV uv = directionToEquirect(rotateY(glm::normalize(cubeDirection(t.face, a, b)), -src.yaw_deg));
     vmin = std::min(vmin, uv.v), vmax = std::max(vmax, uv.v);
     phis.push_back(uv.u);
   };
@@ -163,7 +163,7 @@ SourceWindow sourceWindow(const EquirectImage& src, int n, const TexelId& t) {
   }
   // A pole inside the texel: every column of the rows next to it.
   for (double y : {1.0, -1.0}) {
-    const FaceCoord fc = directionToFace(Vec3{0, y, 0});
+    const FaceCoord fc = directionToFace(Vec3(0, y, 0));
     if (fc.face == t.face && fc.a >= x0 && fc.a <= x0 + d && fc.b >= y0 && fc.b <= y0 + d)
       (y > 0 ? vmin : vmax) = y > 0 ? 0.0 : 1.0, phis.clear();
   }

@@ -32,10 +32,10 @@ std::vector<double> irradianceCube(const SourceTexels& src, int n) {
     pool.emplace_back([&, th] {
       for (size_t k = th; k < size_t(6) * n * n; k += threads) {
         const int f = int(k / (size_t(n) * n)), j = int(k / n % n), i = int(k % n);
-        const Vec3 nrm = normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+        const Vec3 nrm = glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
         double acc[3] = {0, 0, 0};
         for (size_t t = 0; t < src.dir.size(); ++t) {
-          const double c = dot(nrm, src.dir[t]);
+          const double c = glm::dot(nrm, src.dir[t]);
           if (c <= 0) continue;
           for (int ch = 0; ch < 3; ++ch) acc[ch] += src.rgb[t][ch] * c * src.omega[t];
         }

@@ -41,7 +41,7 @@ SourceTexels sourceTexels(const CubeMap& cube) {
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        s.dir.push_back(normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n))));
+        s.dir.push_back(glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n))));
         s.omega.push_back(cubeTexelSolidAngle(i, j, n));
         const float* p = cube.at(f, i, j);
         s.rgb.push_back({p[0], p[1], p[2]});
@@ -57,7 +57,7 @@ std::array<double, 3> prefilteredRadiance(const SourceTexels& src, Vec3 r, doubl
   }
   double num[3] = {0, 0, 0}, den = 0;
   for (size_t t = 0; t < src.dir.size(); ++t) {
-    const double w = ggxLobe(dot(r, src.dir[t]), alpha) * src.omega[t];
+    const double w = ggxLobe(glm::dot(r, src.dir[t]), alpha) * src.omega[t];
     if (w == 0) continue;
     for (int c = 0; c < 3; ++c) num[c] += w * src.rgb[t][c];
     den += w;
@@ -75,7 +75,7 @@ std::vector<std::array<double, 3>> prefilteredTexels(const SourceTexels& src, in
     pool.emplace_back([&, t] {
       for (size_t k = t; k < texels.size(); k += threads) {
         const TexelId& x = texels[k];
-        const Vec3 d = normalize(cubeDirection(x.face, texelCoord(x.i, n), texelCoord(x.j, n)));
+        const Vec3 d = glm::normalize(cubeDirection(x.face, texelCoord(x.i, n), texelCoord(x.j, n)));
         out[k] = prefilteredRadiance(src, d, alpha);
       }
     });
