@@ -59,9 +59,7 @@ BrightSplit split(size_t n, Omega omega, Dir dir, Rgb rgb, double thresholdOverM
     const double keep = t / y[k], w = omega(k);
     const Vec3 d = dir(k);
     BrightTexel b{};
-    b.dir[0] = float(d.x);
-    b.dir[1] = float(d.y);
-    b.dir[2] = float(d.z);
+    b.dir = glm::vec3(d);
     const float* p = rgb(k);
     for (int c = 0; c < 3; ++c) b.energy[c] = float(p[c] * (1.0 - keep) * w);
     s.texels.push_back(b);

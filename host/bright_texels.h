@@ -11,6 +11,7 @@
 // The remainder is what the pyramid and the sampled or quadrature integrals see.
 #pragma once
 #include <cstddef>
+#include <glm/vec3.hpp>
 #include <vector>
 
 #include "cube_map.h"
@@ -19,7 +20,7 @@
 namespace envbake {
 
 struct BrightTexel {
-  float dir[3];     // unit direction of the texel centre, in the environment's frame (yaw applied)
+  glm::vec3 dir;    // unit direction of the texel centre, in the environment's frame (yaw applied)
   float energy[3];  // bright radiance times the texel's exact solid angle
 };
 

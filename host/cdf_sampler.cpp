@@ -135,7 +135,7 @@ EnvironmentSampler::Sample EnvironmentSampler::sampleAlias(double u1, double u2)
 }
 
 double EnvironmentSampler::pdf(Vec3 d) const {
-  const double len = std::sqrt(glm::dot(d, d));
+  const double len = glm::length(d);
   if (!(len > 0)) return 0;
   d = (1.0 / len) * d;
   const double st = std::sqrt(d.x * d.x + d.z * d.z);

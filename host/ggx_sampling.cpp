@@ -1,6 +1,7 @@
 #include "ggx_sampling.h"
 
 #include <cmath>
+#include <glm/vec2.hpp>
 
 namespace envbake {
 
@@ -28,7 +29,7 @@ std::vector<LobeSample> ggxLobeSamples(int count, double alpha) {
     if (nl <= 0) continue;
     const double ch = std::sqrt(cos2), sh = std::sqrt(std::max(0.0, 1.0 - cos2)), phi = 2.0 * kPi * u2;
     const Vec3 h{sh * std::cos(phi), sh * std::sin(phi), ch};
-    const Vec3 l{2.0 * ch * h.x, 2.0 * ch * h.y, nl};
+    const Vec3 l(2.0 * ch * glm::dvec2(h), nl);  // 2 (n.h) h - n, with l.z = n.l from cos2 directly
     out.push_back({glm::normalize(l), ggxD(ch, alpha) / 4.0});
   }
   return out;

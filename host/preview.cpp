@@ -158,7 +158,7 @@ void drawSphere(PreviewImage& img, const PreviewTile& tile, const Shading& s, co
       if (rr > 1.0) continue;
       const Vec3 n{x, y, std::sqrt(1.0 - rr)};
       const double nv = n.z;                       // v = (0, 0, 1)
-      const Vec3 refl{2 * nv * n.x, 2 * nv * n.y, 2 * nv * n.z - 1.0};  // 2 (n.v) n - v
+      const Vec3 refl = 2.0 * nv * n - Vec3(0, 0, 1);  // 2 (n.v) n - v
       const EnvBrdf brdf = envBrdf(s.dfg, nv, m.roughness);
       const double e = m.f0 * brdf.scale + brdf.bias;
       Rgb3 c = e * prefiltered(s, blend, refl);

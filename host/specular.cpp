@@ -123,7 +123,7 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
   clCall([&] {
     std::vector<cl_float4> bdir, benergy;
     for (const BrightTexel& b : split.texels) {
-      bdir.push_back({{b.dir[0], b.dir[1], b.dir[2], 0.f}});
+      bdir.push_back({{b.dir.x, b.dir.y, b.dir.z, 0.f}});
       benergy.push_back({{b.energy[0], b.energy[1], b.energy[2], 0.f}});
     }
     src.bright_count = int(bdir.size());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <glm/gtc/quaternion.hpp>
 #include <stdexcept>
 
 #include "conventions.h"
@@ -216,9 +217,7 @@ TEST(GltfLight, BabylonCubeFrameIsOurs) {
   for (int f = 0; f < 6; ++f)
     for (double u : {-0.75, 0.25})
       for (double v : {-0.25, 0.75}) {
-        const Vec3 babylon = {table[f][0].x + u * table[f][1].x + v * table[f][2].x,
-                              table[f][0].y + u * table[f][1].y + v * table[f][2].y,
-                              table[f][0].z + u * table[f][1].z + v * table[f][2].z};
+        const Vec3 babylon = table[f][0] + u * table[f][1] + v * table[f][2];
         const Vec3 ours = cubeDirection(f, u, v);
         EXPECT_EQ(babylon.x, ours.x);
         EXPECT_EQ(babylon.y, ours.y);
@@ -251,11 +250,9 @@ TEST(GltfLight, RotationQuaternionIsRotateY) {
     const auto& q = doc["extensions"]["EXT_lights_image_based"]["lights"][0]["rotation"];
     const double qx = q[0], qy = q[1], qz = q[2], qw = q[3];
     EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-12);
-    // v' = v + 2 w (q x v) + 2 q x (q x v), for v = (0.2, 0.5, 0.84).
+    // glTF's [x, y, z, w] as a GLM quaternion (its constructor takes w first), applied to v = (0.2, 0.5, 0.84).
     const Vec3 v = {0.2, 0.5, 0.84};
-    const Vec3 t = {2 * (qy * v.z - qz * v.y), 2 * (qz * v.x - qx * v.z), 2 * (qx * v.y - qy * v.x)};
-    const Vec3 r = {v.x + qw * t.x + (qy * t.z - qz * t.y), v.y + qw * t.y + (qz * t.x - qx * t.z),
-                    v.z + qw * t.z + (qx * t.y - qy * t.x)};
+    const Vec3 r = glm::dquat(qw, qx, qy, qz) * v;
     const Vec3 expect = rotateY(v, yaw);
     EXPECT_NEAR(r.x, expect.x, 1e-12);
     EXPECT_NEAR(r.y, expect.y, 1e-12);
