@@ -59,9 +59,7 @@ BrightSplit split(size_t n, Omega omega, Dir dir, Rgb rgb, double thresholdOverM
     const double keep = t / y[k], w = omega(k);
     const Vec3 d = dir(k);
     BrightTexel b{};
-    b.dir[0] = float(d.x);
-    b.dir[1] = float(d.y);
-    b.dir[2] = float(d.z);
+    b.dir = glm::vec3(d);
     const float* p = rgb(k);
     for (int c = 0; c < 3; ++c) b.energy[c] = float(p[c] * (1.0 - keep) * w);
     s.texels.push_back(b);
@@ -96,7 +94,7 @@ BrightSplit splitBrightTexels(const CubeMap& cube, double thresholdOverMean, siz
       size_t(6) * n * n, [&](size_t k) { return omega[k % (size_t(n) * n)]; },
       [&](size_t k) {
         const int f = int(k / (size_t(n) * n)), j = int(k / n % n), i = int(k % n);
-        return normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+        return glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
       },
       [&](size_t k) { return &cube.rgb[3 * k]; }, thresholdOverMean, maxTexels);
 }

@@ -64,7 +64,7 @@ std::vector<cl_float4> texelTable(int n) {
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const Vec3 d = normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+        const Vec3 d = glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
         t.push_back({{float(d.x), float(d.y), float(d.z), float(cubeTexelSolidAngle(i, j, n))}});
       }
   return t;
@@ -126,7 +126,7 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
   clCall([&] {
     std::vector<cl_float4> bdir, benergy;
     for (const BrightTexel& b : split.texels) {
-      bdir.push_back({{b.dir[0], b.dir[1], b.dir[2], 0.f}});
+      bdir.push_back({{b.dir.x, b.dir.y, b.dir.z, 0.f}});
       benergy.push_back({{b.energy[0], b.energy[1], b.energy[2], 0.f}});
     }
     src.bright_count = int(bdir.size());

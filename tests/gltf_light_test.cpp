@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <glm/gtc/quaternion.hpp>
 #include <stdexcept>
 
 #include "conventions.h"
@@ -184,18 +185,18 @@ TEST(GltfLight, SignFlipsExactlyTheOddMTerms) {
 }
 
 TEST(GltfLight, BabylonEvaluationMatchesOurIrradiance) {
-  const Vec3 d = normalize({0.3, 0.8, 0.52});
+  const Vec3 d = glm::normalize(Vec3(0.3, 0.8, 0.52));
   const std::array<double, 3> phi = {1.0, 0.5, 0.25};
   const Sh9Rgb e = directionalE(d, phi);
   const double intensity = 2.0;
   const ordered_json doc = ordered_json::parse(gltfLightJson("sun", e, 64, threeLevels(), intensity).dump());
   const auto& coeffs = doc["extensions"]["EXT_lights_image_based"]["lights"][0]["irradianceCoefficients"];
   for (Vec3 n : kNormals) {
-    n = normalize(n);
+    n = glm::normalize(n);
     const auto ours = evalOurs(e, n);
     const auto babylon = evalBabylon(coeffs, intensity, n);
     // Closed form of the SH9 irradiance of a directional light: sum_l A_l (2l+1)/(4 pi) P_l(n.d) phi / pi.
-    const double t = dot(n, d);
+    const double t = glm::dot(n, d);
     const double closed = (kPi * 1 + 2 * kPi / 3 * 3 * t + kPi / 4 * 5 * 0.5 * (3 * t * t - 1)) / (4 * kPi) / kPi;
     for (int c = 0; c < 3; ++c) {
       EXPECT_NEAR(babylon[c], intensity * ours[c], 1e-12);
@@ -216,9 +217,7 @@ TEST(GltfLight, BabylonCubeFrameIsOurs) {
   for (int f = 0; f < 6; ++f)
     for (double u : {-0.75, 0.25})
       for (double v : {-0.25, 0.75}) {
-        const Vec3 babylon = {table[f][0].x + u * table[f][1].x + v * table[f][2].x,
-                              table[f][0].y + u * table[f][1].y + v * table[f][2].y,
-                              table[f][0].z + u * table[f][1].z + v * table[f][2].z};
+        const Vec3 babylon = table[f][0] + u * table[f][1] + v * table[f][2];
         const Vec3 ours = cubeDirection(f, u, v);
         EXPECT_EQ(babylon.x, ours.x);
         EXPECT_EQ(babylon.y, ours.y);
@@ -236,11 +235,11 @@ TEST(GltfLight, MirrorXForSpecFlippedFaces) {
   const Sh9Rgb net = toBabylonShSigns(mirrorShX(e));
   for (int i = 0; i < 9; ++i) EXPECT_EQ(net[i][0], (i == 1 || i == 4 || i == 5) ? -e[i][0] : e[i][0]) << i;
   // Babylon puts a glTF direction n at (-x, y, z); the mirrored coefficients there give our irradiance at n.
-  const Sh9Rgb sun = directionalE(normalize({0.3, 0.8, 0.52}), {1, 1, 1});
+  const Sh9Rgb sun = directionalE(glm::normalize(Vec3(0.3, 0.8, 0.52)), {1, 1, 1});
   ordered_json coeffs = ordered_json::array();
   for (const auto& c : toBabylonShSigns(mirrorShX(sun))) coeffs.push_back({c[0], c[1], c[2]});
   for (Vec3 n : kNormals) {
-    n = normalize(n);
+    n = glm::normalize(n);
     EXPECT_NEAR(evalBabylon(coeffs, 1.0, {-n.x, n.y, n.z})[0], evalOurs(sun, n)[0], 1e-12);
   }
 }
@@ -251,11 +250,9 @@ TEST(GltfLight, RotationQuaternionIsRotateY) {
     const auto& q = doc["extensions"]["EXT_lights_image_based"]["lights"][0]["rotation"];
     const double qx = q[0], qy = q[1], qz = q[2], qw = q[3];
     EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-12);
-    // v' = v + 2 w (q x v) + 2 q x (q x v), for v = (0.2, 0.5, 0.84).
+    // glTF's [x, y, z, w] as a GLM quaternion (its constructor takes w first), applied to v = (0.2, 0.5, 0.84).
     const Vec3 v = {0.2, 0.5, 0.84};
-    const Vec3 t = {2 * (qy * v.z - qz * v.y), 2 * (qz * v.x - qx * v.z), 2 * (qx * v.y - qy * v.x)};
-    const Vec3 r = {v.x + qw * t.x + (qy * t.z - qz * t.y), v.y + qw * t.y + (qz * t.x - qx * t.z),
-                    v.z + qw * t.z + (qx * t.y - qy * t.x)};
+    const Vec3 r = glm::dquat(qw, qx, qy, qz) * v;
     const Vec3 expect = rotateY(v, yaw);
     EXPECT_NEAR(r.x, expect.x, 1e-12);
     EXPECT_NEAR(r.y, expect.y, 1e-12);
