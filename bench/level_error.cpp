@@ -50,6 +50,7 @@
 #include "cmgen_levels.h"
 #include "conventions.h"
 #include "cube_pyramid.h"
+#include "luminance_error.h"
 #include "map_loader.h"
 #include "reference/resample.h"
 #include "reference/specular.h"
@@ -226,8 +227,9 @@ struct Err {
   size_t compared = 0, excluded = 0;
 };
 
+// The relRMSE of host/luminance_error.h over the texels whose baked value is finite (the others are counted).
 Err levelError(const ToolLevel& t, const std::vector<TexelId>& texels, const std::vector<std::array<double, 3>>& ref) {
-  double se = 0, sy = 0;
+  std::vector<double> yb, yt;
   Err e;
   for (size_t k = 0; k < texels.size(); ++k) {
     const float* p = t.rgb(texels[k].face, texels[k].i, texels[k].j);
@@ -235,12 +237,11 @@ Err levelError(const ToolLevel& t, const std::vector<TexelId>& texels, const std
       ++e.excluded;
       continue;
     }
-    const double yb = luminance(p[0], p[1], p[2]), yt = luminance(ref[k][0], ref[k][1], ref[k][2]);
-    se += (yb - yt) * (yb - yt);
-    sy += yt;
-    ++e.compared;
+    yb.push_back(luminance(p[0], p[1], p[2]));
+    yt.push_back(luminance(ref[k][0], ref[k][1], ref[k][2]));
   }
-  if (e.compared) e.relRmse = std::sqrt(se / e.compared) / (sy / e.compared);
+  e.compared = yb.size();
+  if (e.compared) e.relRmse = luminanceError(yb, yt).rel_rmse;
   return e;
 }
 

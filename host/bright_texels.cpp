@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "conventions.h"
+#include "mean_luminance.h"
 
 namespace envbake {
 
@@ -15,14 +16,12 @@ BrightSplit split(size_t n, Omega omega, Dir dir, Rgb rgb, double thresholdOverM
   BrightSplit s;
   s.keep.assign(n, 1.0f);
   std::vector<double> y(n);
-  double energy = 0, area = 0;
   for (size_t t = 0; t < n; ++t) {
     const float* p = rgb(t);
     y[t] = luminance(p[0], p[1], p[2]);
-    energy += y[t] * omega(t);
-    area += omega(t);
   }
-  const double mean = area > 0 ? energy / area : 0;
+  const SolidAngleSums sums = solidAngleSums(n, [&](size_t t) { return y[t]; }, omega);
+  const double energy = sums.energy, area = sums.area, mean = sums.mean();
   auto finish = [&] {
     double rem = 0, rem2 = 0, remMax = 0;
     for (size_t k = 0; k < n; ++k) {

@@ -14,6 +14,7 @@
 #include "atomic_file.h"
 #include "image_encoder.h"
 #include "conventions.h"
+#include "mean_luminance.h"
 
 namespace envbake {
 
@@ -111,17 +112,8 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
   t.compensated = s.mis_compensation;
   auto h0 = std::chrono::steady_clock::now();
   std::vector<float> rowSin(H);
-  double e = 0, a = 0;
-  for (int j = 0; j < H; ++j) {
-    rowSin[j] = float(std::sin(kPi * (j + 0.5) / H));
-    const double omega = equirectRowSolidAngle(j, W, H);
-    for (int i = 0; i < W; ++i) {
-      const float* p = grid.at(i, j);
-      e += std::max(0.0, luminance(p[0], p[1], p[2])) * omega;
-      a += omega;
-    }
-  }
-  t.mean_luminance = e / a;
+  for (int j = 0; j < H; ++j) rowSin[j] = float(std::sin(kPi * (j + 0.5) / H));
+  t.mean_luminance = luminanceSums(grid, true).mean();
   t.host_ms = msSince(h0);
 
   std::vector<float> weights(size_t(W) * H), rowSums(H);

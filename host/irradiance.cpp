@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "luminance_error.h"
 #include "specular.h"
 
 namespace envbake {
@@ -23,8 +24,7 @@ std::array<double, 3> hannWindow(double w) {
 
 ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3>& window) {
   const int n = cube.size;
-  ShError r;
-  double sq = 0, mean = 0, mostNeg = 0;
+  double mostNeg = 0;
   std::vector<double> ysh(size_t(6) * n * n), ycube(ysh.size());
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
@@ -35,17 +35,13 @@ ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3
         const float* c = cube.at(f, i, j);
         ysh[t] = luminance(v[0], v[1], v[2]);
         ycube[t] = luminance(c[0], c[1], c[2]);
-        mean += ycube[t];
       }
-  mean /= ysh.size();
-  for (size_t t = 0; t < ysh.size(); ++t) {
-    sq += (ysh[t] - ycube[t]) * (ysh[t] - ycube[t]);
-    const double d = std::max(ycube[t], 0.01 * mean);
-    if (d > 0) r.max_rel_error = std::max(r.max_rel_error, std::fabs(ysh[t] - ycube[t]) / d);
-  }
-  r.rel_rmse = mean > 0 ? std::sqrt(sq / ysh.size()) / mean : 0;
+  const LuminanceError le = luminanceError(ysh, ycube);
+  ShError r;
+  r.rel_rmse = le.rel_rmse;
+  r.max_rel_error = le.max_rel_error;
   r.most_negative = mostNeg;
-  r.mean = mean;
+  r.mean = le.mean_truth;
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "conventions.h"
+#include "mean_luminance.h"
 
 namespace envbake {
 
@@ -42,16 +43,7 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std
   std::vector<cl_uchar> fine(src.texels(), 0);
   size_t fineCount = 0;
   {
-    double e = 0, a = 0;
-    for (int j = 0; j < h; ++j) {
-      const double omega = equirectRowSolidAngle(j, w, h);
-      for (int i = 0; i < w; ++i) {
-        const float* p = src.at(i, j);
-        e += luminance(p[0], p[1], p[2]) * omega;
-        a += omega;
-      }
-    }
-    const double threshold = kFineOverMean * e / a;
+    const double threshold = kFineOverMean * meanLuminance(src);
     for (size_t t = 0; t < src.texels(); ++t)
       if (luminance(src.rgb[3 * t], src.rgb[3 * t + 1], src.rgb[3 * t + 2]) > threshold) {
         fine[t] = 1;

@@ -16,7 +16,9 @@ struct ResampleInfo {
   double kernel_ms = 0;
 };
 
-// Source texels brighter than this many times the mean luminance are read at the fine refinement.
+// Source texels brighter than this many times the (solid-angle-weighted) mean luminance are read at the fine
+// refinement: their misplaced area costs the most radiance. Not the bright-texel split's threshold
+// (host/specular_plan.cpp's kDefaultBrightOverMean, a setting's default, capped in count), though both are 16.
 constexpr double kFineOverMean = 16.0;
 
 // Cells per side of a bright source texel: enough that a cell is at most a quarter of the smallest cube texel

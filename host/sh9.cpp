@@ -78,20 +78,17 @@ Sh9 projectSh9(const CubeMap& cube) {
 }
 
 Sh9 irradianceCoefficients(const Sh9& l) {
-  const double a[3] = {kPi, 2.0 * kPi / 3.0, kPi / 4.0};
-  const int band[9] = {0, 1, 1, 1, 2, 2, 2, 2, 2};
   Sh9 e{};
   for (int b = 0; b < 9; ++b)
-    for (int c = 0; c < 3; ++c) e[b][c] = a[band[b]] * l[b][c];
+    for (int c = 0; c < 3; ++c) e[b][c] = sh9CosineFactor(b) * l[b][c];
   return e;
 }
 
 std::array<double, 3> sh9Irradiance(const Sh9& e, Vec3 n, const std::array<double, 3>& window) {
   const std::array<double, 9> y = sh9Basis(n);
-  const int band[9] = {0, 1, 1, 1, 2, 2, 2, 2, 2};
   std::array<double, 3> v{0, 0, 0};
   for (int b = 0; b < 9; ++b)
-    for (int c = 0; c < 3; ++c) v[c] += window[band[b]] * e[b][c] * y[b];
+    for (int c = 0; c < 3; ++c) v[c] += window[kSh9Band[b]] * e[b][c] * y[b];
   for (double& x : v) x /= kPi;
   return v;
 }

@@ -20,6 +20,15 @@ Sh9 projectSh9(ClRuntime& cl, const EquirectImage& img, double* kernelMs = nullp
 // The same over the texels of a cube input (texel centres, exact solid angles), on the host in double: 6 N^2 texels.
 Sh9 projectSh9(const CubeMap& cube);
 
+// The band l of each basis function, and A_l: the clamped cosine max(0, n.l) in SH, band by band, so that irradiance
+// E_lm = A_l L_lm with
+//
+//   A_0 = pi, A_1 = 2 pi / 3, A_2 = pi / 4.
+constexpr std::array<int, 9> kSh9Band{0, 1, 1, 1, 2, 2, 2, 2, 2};
+constexpr std::array<double, 3> kShCosineBand{kPi, 2.0 * kPi / 3.0, kPi / 4.0};
+// A_l of basis function b.
+constexpr double sh9CosineFactor(int b) { return kShCosineBand[kSh9Band[b]]; }
+
 // A_l L_lm.
 Sh9 irradianceCoefficients(const Sh9& radiance);
 

@@ -19,6 +19,7 @@
 #include "image_reader.h"
 #include "image_writers.h"
 #include "ldr_encoding.h"
+#include "luminance_error.h"
 #include "map_loader.h"
 #include "opencl_runtime.h"
 #include "procedural.h"
@@ -28,6 +29,7 @@
 #include "reference/sh9.h"
 #include "reference/specular.h"
 #include "sha256.h"
+#include "sh9.h"
 
 namespace envbake {
 
@@ -196,7 +198,7 @@ ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
 // RGBE keeps 8-bit mantissas.
 std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, const ReadCube& rc) {
   Truth t = truth;
-  double se = 0, sy = 0;
+  std::vector<double> yStored, yTrue;
   if (rc.ldr) {
     const double top = ldrTop(rc.preset);
     std::vector<float> v;
@@ -207,7 +209,7 @@ std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, con
     decodeLdr(enc.rgba.data(), t.size(), rc.preset, dec.data());
     for (size_t k = 0; k < t.size(); ++k) {
       const double y = luminance(t[k][0], t[k][1], t[k][2]), yd = luminance(dec[k * 3], dec[k * 3 + 1], dec[k * 3 + 2]);
-      se += (yd - y) * (yd - y), sy += y;
+      yStored.push_back(yd), yTrue.push_back(y);
     }
   } else if (g.pixel == "half") {
     for (auto& c : t) {
@@ -215,18 +217,17 @@ std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, con
       const double yc = luminance(c[0], c[1], c[2]);
       const double yh = luminance(float(Imath::half(float(c[0]))), float(Imath::half(float(c[1]))),
                                   float(Imath::half(float(c[2]))));
-      se += (yh - yc) * (yh - yc), sy += yc;
+      yStored.push_back(yh), yTrue.push_back(yc);
     }
   } else if (g.pixel == "rgbe") {
     for (const auto& c : t) {
       float v[3] = {float(c[0]), float(c[1]), float(c[2])};
       rgbeRound(v);
       const double y = luminance(c[0], c[1], c[2]), yq = luminance(v[0], v[1], v[2]);
-      se += (yq - y) * (yq - y), sy += y;
+      yStored.push_back(yq), yTrue.push_back(y);
     }
   }
-  const double q = sy > 0 ? std::sqrt(se / t.size()) / (sy / t.size()) : 0;
-  return {t, q};
+  return {t, yTrue.empty() ? 0.0 : luminanceError(yStored, yTrue).rel_rmse};
 }
 
 std::string texelName(const TexelId& t) {
@@ -327,13 +328,12 @@ void checkIrradiance(Context& cx) {
   c.product = "sh9", c.files = "manifest: sh9.irradiance", c.measure = "max rel";
   try {
     const auto L = reference::projectSh9(cx.src());
-    const double A[9] = {kPi, 2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4, kPi / 4, kPi / 4, kPi / 4, kPi / 4};
     const json& E = ir["sh9"].at("irradiance");
     double scale = 0, worst = 0;
-    for (int ch = 0; ch < 3; ++ch) scale = std::max(scale, std::fabs(A[0] * L[0][ch]));
+    for (int ch = 0; ch < 3; ++ch) scale = std::max(scale, std::fabs(sh9CosineFactor(0) * L[0][ch]));
     for (int b = 0; b < 9; ++b)
       for (int ch = 0; ch < 3; ++ch) {
-        const double d = std::fabs(E.at(b).at(ch).get<double>() - A[b] * L[b][ch]);
+        const double d = std::fabs(E.at(b).at(ch).get<double>() - sh9CosineFactor(b) * L[b][ch]);
         if (d > worst) worst = d, c.worst_at = "E[" + std::to_string(b) + "]." + "rgb"[ch];
       }
     c.error = c.worst = scale > 0 ? worst / scale : worst;

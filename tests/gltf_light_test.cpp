@@ -7,6 +7,7 @@
 
 #include "conventions.h"
 #include "gltf_light.h"
+#include "sh9.h"
 
 using namespace envbake;
 using nlohmann::ordered_json;
@@ -35,8 +36,6 @@ std::array<double, 9> shOursExact(Vec3 d) {
   for (int i = 0; i < 9; ++i) y[i] *= std::fabs(kBabylonK[i]) / rounded[i];
   return y;
 }
-
-constexpr double kA[9] = {kPi, 2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4, kPi / 4, kPi / 4, kPi / 4, kPi / 4};
 
 // envbake: irradiance texel value = sum E_lm Y_lm(n) / pi.
 std::array<double, 3> evalOurs(const Sh9Rgb& e, Vec3 n) {
@@ -67,7 +66,7 @@ Sh9Rgb directionalE(Vec3 d, std::array<double, 3> phi) {
   const auto y = shOursExact(d);
   Sh9Rgb e{};
   for (int i = 0; i < 9; ++i)
-    for (int c = 0; c < 3; ++c) e[i][c] = kA[i] * y[i] * phi[c];
+    for (int c = 0; c < 3; ++c) e[i][c] = sh9CosineFactor(i) * y[i] * phi[c];
   return e;
 }
 

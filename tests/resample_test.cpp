@@ -48,7 +48,7 @@ Measured measure(const EquirectImage& img, int n, const char* label) {
               label, img.width, img.height, n, m.err.rel_rmse, m.err.max_rel_error, m.energy_ratio_device - 1,
               m.energy_ratio_reference - 1, m.max_area_error, info.max_solid_angle_error, info.refine, info.kernel_ms);
   {
-    const size_t t = m.err.worst_texel;
+    const size_t t = m.err.worst;
     std::printf("   worst texel %zu (face %zu, %zu, %zu): dev Y %.6g ref Y %.6g mean %.6g\n", t, t / (n * n),
                 t % n, (t / n) % n, luminance(dev.rgb[3 * t], dev.rgb[3 * t + 1], dev.rgb[3 * t + 2]),
                 luminance(ref.rgb[3 * t], ref.rgb[3 * t + 1], ref.rgb[3 * t + 2]), st.mean_luminance);

@@ -35,9 +35,7 @@ LevelError compareLevel(const SpecularLevel& lv, const reference::SourceTexels& 
   const std::vector<double> ref = reference::prefilteredLevel(src, n, lv.plan.alpha);
   const ErrorStats all = compareLuminance(lv.cube.rgb, ref, 0.01);
   LevelError e{all.rel_rmse, all.max_rel_error, 0};
-  double mean = 0;
-  for (size_t t = 0; t < ref.size() / 3; ++t) mean += luminance(ref[3 * t], ref[3 * t + 1], ref[3 * t + 2]);
-  mean /= ref.size() / 3;
+  const double mean = all.mean_truth;
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {

@@ -90,24 +90,12 @@ EquirectImage pointMap(int width, float value, float background, double elevatio
 
 ErrorStats compareLuminance(const std::vector<float>& rgb, const std::vector<double>& ref, double relFloor) {
   const size_t n = ref.size() / 3;
-  double meanRef = 0;
-  for (size_t t = 0; t < n; ++t) meanRef += luminance(ref[3 * t], ref[3 * t + 1], ref[3 * t + 2]);
-  meanRef /= n;
-  ErrorStats e;
-  double sq = 0;
+  std::vector<double> y(n), yRef(n);
   for (size_t t = 0; t < n; ++t) {
-    const double yr = luminance(ref[3 * t], ref[3 * t + 1], ref[3 * t + 2]);
-    const double y = luminance(rgb[3 * t], rgb[3 * t + 1], rgb[3 * t + 2]);
-    sq += (y - yr) * (y - yr);
-    const double denom = std::max(yr, relFloor * meanRef);
-    const double rel = denom > 0 ? std::fabs(y - yr) / denom : 0.0;
-    if (rel > e.max_rel_error) {
-      e.max_rel_error = rel;
-      e.worst_texel = t;
-    }
+    y[t] = luminance(rgb[3 * t], rgb[3 * t + 1], rgb[3 * t + 2]);
+    yRef[t] = luminance(ref[3 * t], ref[3 * t + 1], ref[3 * t + 2]);
   }
-  e.rel_rmse = meanRef > 0 ? std::sqrt(sq / n) / meanRef : 0.0;
-  return e;
+  return luminanceError(y, yRef, relFloor);
 }
 
 }  // namespace envbake::test

@@ -8,6 +8,7 @@
 
 #include "cube_map.h"
 #include "equirect_image.h"
+#include "luminance_error.h"
 #include "opencl_runtime.h"
 #include "procedural.h"
 
@@ -48,13 +49,9 @@ EquirectImage constantMap(int width, const Rgb& value);
 // The procedural point map: one texel of grey `value` at (elevationDeg, azimuthDeg) over a grey background.
 EquirectImage pointMap(int width, float value, float background, double elevationDeg, double azimuthDeg);
 
-struct ErrorStats {
-  double rel_rmse = 0;       // sqrt(mean((Y - Yref)^2)) / mean(Yref)
-  double max_rel_error = 0;  // max |Y - Yref| / max(Yref, floor)
-  size_t worst_texel = 0;
-};
-// Luminance errors of a cube against reference values (rgb doubles, same layout). max_rel_error divides by
-// max(Yref, relFloor * mean(Yref)), so that near-black texels do not dominate.
+// Luminance errors of a cube against reference values (rgb doubles, same layout): host/luminance_error.h, with
+// max_rel_error dividing by max(Yref, relFloor * mean(Yref)).
+using ErrorStats = LuminanceError;
 ErrorStats compareLuminance(const std::vector<float>& rgb, const std::vector<double>& ref, double relFloor = 0.0);
 
 }  // namespace envbake::test

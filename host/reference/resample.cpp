@@ -5,21 +5,11 @@
 #include <thread>
 
 #include "conventions.h"
+#include "mean_luminance.h"
 
 namespace envbake::reference {
 
 namespace {
-
-// Solid-angle weighted mean luminance: the integral of Y over the sphere / 4 pi.
-double meanLuminance(const EquirectImage& src) {
-  double energy = 0;
-  for (int j = 0; j < src.height; ++j)
-    for (int i = 0; i < src.width; ++i) {
-      const float* L = src.at(i, j);
-      energy += luminance(L[0], L[1], L[2]) * equirectRowSolidAngle(j, src.width, src.height);
-    }
-  return energy / (4.0 * kPi);
-}
 
 // Cube texel (face * n * n + j * n + i) seen in direction (phi, z = cos theta) of the source, after the yaw.
 int cubeTexelAt(const EquirectImage& src, int n, double phi, double z) {

@@ -131,28 +131,13 @@ std::vector<TexelId> texelSubset(int n, size_t subset, int allBelow) {
 
 TexelErrors compareTexels(const CubeMap& baked, const std::vector<TexelId>& texels,
                           const std::vector<std::array<double, 3>>& truth) {
-  double mean = 0, se = 0;
-  std::vector<double> yt(texels.size()), yb(texels.size());
-  TexelErrors e;
+  std::vector<double> yb(texels.size()), yt(texels.size());
   for (size_t t = 0; t < texels.size(); ++t) {
     const float* v = baked.at(texels[t].face, texels[t].i, texels[t].j);
     yb[t] = luminance(v[0], v[1], v[2]);
     yt[t] = luminance(truth[t][0], truth[t][1], truth[t][2]);
-    e.nonfinite += !(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]));
-    mean += yt[t];
   }
-  mean /= std::max<size_t>(texels.size(), 1);
-  e.mean_truth = mean;
-  for (size_t t = 0; t < texels.size(); ++t) {
-    const double diff = std::isfinite(yb[t]) ? std::fabs(yb[t] - yt[t]) : INFINITY;
-    se += diff * diff;
-    e.max_abs_error = std::max(e.max_abs_error, diff);
-    const double d = std::max(yt[t], 0.01 * mean);
-    if (d > 0 && diff / d > e.max_rel_error) e.max_rel_error = diff / d, e.worst = t;
-  }
-  e.rel_rmse = mean > 0 ? std::sqrt(se / texels.size()) / mean : 0;
-  if (e.nonfinite) e.rel_rmse = e.max_rel_error = INFINITY;
-  return e;
+  return luminanceError(yb, yt);
 }
 
 std::vector<double> prefilteredLevel(const SourceTexels& src, int n, double alpha) {

@@ -18,6 +18,7 @@
 #include "conventions.h"
 #include "cube_map.h"
 #include "equirect_image.h"
+#include "luminance_error.h"
 
 namespace envbake::reference {
 
@@ -48,15 +49,9 @@ std::vector<std::array<double, 3>> prefilteredTexels(const SourceTexels& src, in
 // else about `subset` texels: per face its 4 corners, a stratified set along each edge and a jittered stratified
 // grid of the interior (the same set for a given n).
 std::vector<TexelId> texelSubset(int n, size_t subset, int allBelow = 16);
-// Luminance errors of a baked level at the given texels against their reference values (docs/conventions.md): the
-// relative RMSE, and the worst texel relative to max(Y_true, 1% of the mean Y_true).
-struct TexelErrors {
-  double rel_rmse = 0, max_rel_error = 0;
-  size_t worst = 0;        // index into texels of the worst texel (by max_rel_error)
-  double mean_truth = 0;   // mean Y_true over the texels
-  double max_abs_error = 0;  // max |Y_baked - Y_true|, for black maps, where relative errors say nothing
-  size_t nonfinite = 0;    // baked texels that are NaN or Inf (their error counts as infinite)
-};
+// Luminance errors of a baked level at the given texels against their reference values (host/luminance_error.h:
+// relRMSE, and the worst texel relative to max(Y_true, 1% of the mean Y_true)); worst indexes texels.
+using TexelErrors = LuminanceError;
 TexelErrors compareTexels(const CubeMap& baked, const std::vector<TexelId>& texels,
                           const std::vector<std::array<double, 3>>& truth);
 // Every texel of a face-size n level: 6 * n * n * 3 doubles, face-major, row 0 at the top.
