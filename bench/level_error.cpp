@@ -32,7 +32,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -54,6 +53,7 @@
 #include "map_loader.h"
 #include "reference/resample.h"
 #include "reference/specular.h"
+#include "stopwatch.h"
 
 using namespace envbake;
 namespace fs = std::filesystem;
@@ -185,7 +185,7 @@ struct Reference {
       secs = 0;
       return it->second;
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch sw;
     const auto texels = reference::texelSubset(n, size_t(subset), allBelow);
     std::vector<std::array<double, 3>> v;
     if (cube && cube->size > 0 && yaw == 0) {
@@ -216,7 +216,7 @@ struct Reference {
       }
       v = reference::prefilteredTexels(s->second, n, alpha, texels);
     }
-    secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    secs = sw.seconds();
     seconds += secs;
     return cache.emplace(key, std::move(v)).first->second;
   }

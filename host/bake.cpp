@@ -1,6 +1,5 @@
 #include "bake.h"
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cerrno>
@@ -28,6 +27,7 @@
 #include "procedural.h"
 #include "specular.h"
 #include "sha256.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -37,16 +37,6 @@ using json = nlohmann::ordered_json;
 constexpr int kFormatVersion = 1;
 
 namespace {
-
-struct Stopwatch {
-  std::chrono::steady_clock::time_point t = std::chrono::steady_clock::now();
-  double lapMs() {
-    auto now = std::chrono::steady_clock::now();
-    double ms = std::chrono::duration<double, std::milli>(now - t).count();
-    t = now;
-    return ms;
-  }
-};
 
 // Floats as the shortest decimal that reads back to the same float (0.45f is 0.45, not 0.449999988).
 double shortest(float v) {
@@ -217,7 +207,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
                   const BakeRunOptions& run) {
   JobResult res;
   res.name = job.name;
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch start;
   auto stage = [&](const std::string& s) {
     if (progress) progress(job.name, s);
   };
@@ -625,7 +615,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
       timings["preview"] = sw.lapMs();
     }
 
-    timings["total"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    timings["total"] = start.ms();
     // 4. The manifest, last.
     stage("manifest");
     const auto& di = cl.info();
@@ -649,7 +639,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
     res.ok = false;
     res.error = e.what();
   }
-  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  res.seconds = start.seconds();
   return res;
 }
 

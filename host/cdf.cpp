@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -15,6 +14,7 @@
 #include "image_encoder.h"
 #include "conventions.h"
 #include "mean_luminance.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -70,10 +70,6 @@ EquirectImage cdfGrid(const EquirectImage& img, int width) {
 
 namespace {
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // Vose's alias method over probabilities p (summing to 1).
 void buildAlias(const std::vector<double>& p, std::vector<float>& prob, std::vector<uint32_t>& alias) {
   const size_t n = p.size();
@@ -110,11 +106,11 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
   t.width = W;
   t.height = H;
   t.compensated = s.mis_compensation;
-  auto h0 = std::chrono::steady_clock::now();
+  Stopwatch hostTime;
   std::vector<float> rowSin(H);
   for (int j = 0; j < H; ++j) rowSin[j] = float(std::sin(kPi * (j + 0.5) / H));
   t.mean_luminance = luminanceSums(grid, true).mean();
-  t.host_ms = msSince(h0);
+  t.host_ms = hostTime.ms();
 
   std::vector<float> weights(size_t(W) * H), rowSums(H);
   t.conditional.resize(size_t(H) * (W + 1));
@@ -149,7 +145,7 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
       return 0;
     });
   };
-  auto k0 = std::chrono::steady_clock::now();
+  const Stopwatch kernelTime;
   runKernels(s.mis_compensation ? 1 : 0);
   double total = 0;
   for (float r : rowSums) total += r;
@@ -158,9 +154,9 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
     t.uniform = true;
     runKernels(2);
   }
-  t.kernel_ms = msSince(k0);
+  t.kernel_ms = kernelTime.ms();
 
-  h0 = std::chrono::steady_clock::now();
+  hostTime.restart();
   t.row_integrals.resize(H);
   t.marginal.assign(H + 1, 0.0f);
   std::vector<double> rowInt(H), m(H + 1, 0.0);
@@ -180,7 +176,7 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
     for (size_t k = 0; k < p.size(); ++k) p[k] = weights[k] / sum;
     buildAlias(p, t.alias_probability, t.alias_index);
   }
-  t.host_ms += msSince(h0);
+  t.host_ms += hostTime.ms();
   return t;
 }
 

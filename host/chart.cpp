@@ -1,7 +1,6 @@
 #include "chart.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -16,6 +15,7 @@
 #include "reference/sh9.h"
 #include "reference/specular.h"
 #include "specular.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -127,9 +127,9 @@ ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<cons
                  !cube && img.yaw_deg == 0 ? &ref : nullptr, opt, result, progress);
     if (job->irradiance) {
       if (progress) progress(job->name + ": irradiance");
-      const auto t0 = std::chrono::steady_clock::now();
+      const Stopwatch sw;
       const IrradianceResult ir = bakeIrradiance(cl, img, job->irradiance_settings, cube);
-      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double secs = sw.seconds();
       const int n = ir.cube.size;
       const auto ids = reference::texelSubset(n, size_t(opt.texels), 16);
       const std::vector<double> full = reference::irradianceCube(ref, n);

@@ -3,7 +3,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <stdexcept>
 
 #include "image_reader.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -106,7 +106,7 @@ CmgenRun runCmgen(const std::string& exe, const std::string& mapPath, int faceSi
   fs::remove_all(workDir);
   fs::create_directories(workDir);
   const std::string log = (fs::path(workDir) / "cmgen.log").string();
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch wallTime;
   const pid_t pid = fork();
   if (pid < 0) {
     r.error = "cannot start cmgen";
@@ -121,7 +121,7 @@ CmgenRun runCmgen(const std::string& exe, const std::string& mapPath, int faceSi
   }
   int status = 0;
   waitpid(pid, &status, 0);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.seconds = wallTime.seconds();
   auto lastWords = [&] {  // its last two lines that are not progress, e.g. the cause and the consequence
     std::ifstream f(log);
     std::string line, before, last;

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
 #include "conventions.h"
+#include "parallel_for.h"
 
 namespace envbake {
 
@@ -191,18 +191,7 @@ EquirectImage cubeToEquirect(const CubeMap& cube, int width) {
       }
     }
   };
-  const int threads = int(std::clamp<unsigned>(std::thread::hardware_concurrency(), 1u, 16u));
-  if (threads <= 1 || h < 16) {
-    doRows(0, h);
-  } else {
-    std::vector<std::thread> pool;
-    const int chunk = (h + threads - 1) / threads;
-    for (int t = 0; t < threads; ++t) {
-      const int j0 = t * chunk, j1 = std::min(h, j0 + chunk);
-      if (j0 < j1) pool.emplace_back(doRows, j0, j1);
-    }
-    for (auto& th : pool) th.join();
-  }
+  parallelFor(size_t(h), [&](size_t j) { doRows(int(j), int(j) + 1); });
   return out;
 }
 

@@ -3,13 +3,13 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 
 #include "image_encoder.h"
 #include "conventions.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -60,7 +60,7 @@ DfgLut bakeDfgLut(ClRuntime& cl, int size, bool multiscatter, int samples, DfgSa
   lut.rg.resize(size_t(size) * size * 2);
   clCall([&] {
     cl::Kernel k(cl.program("dfg.cl"), sampling == DfgSampling::VisibleNormals ? "dfg_lut" : "dfg_lut_half_vectors");
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch kernelTime;
     cl::Buffer tableBuf = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, table);
     cl::Buffer dstBuf = cl.buffer(CL_MEM_WRITE_ONLY, lut.rg.size() * sizeof(float));
     k.setArg(0, tableBuf);
@@ -70,7 +70,7 @@ DfgLut bakeDfgLut(ClRuntime& cl, int size, bool multiscatter, int samples, DfgSa
     k.setArg(4, dstBuf);
     cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(size), size_t(size)));
     cl.queue().enqueueReadBuffer(dstBuf, CL_TRUE, 0, lut.rg.size() * sizeof(float), lut.rg.data());
-    lut.kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    lut.kernel_ms = kernelTime.ms();
     return 0;
   });
   return lut;

@@ -1,19 +1,16 @@
 #include "irradiance.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "luminance_error.h"
 #include "specular.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
 namespace {
 constexpr int kQuadratureFace = 32;
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 }  // namespace
 
 std::array<double, 3> hannWindow(double w) {
@@ -48,7 +45,7 @@ ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3
 IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const IrradianceSettings& s,
                                 const CubeMap* native) {
   IrradianceResult res;
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch sw;
   const int np = kQuadratureFace;
   SpecularSettings ss;
   const SpecularSource src =
@@ -64,9 +61,8 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
   res.plan = p;
   res.bright_texels = src.bright_count;
   res.cube = bakeSpecularLevel(cl, src, p);
-  res.cube_ms = msSince(t0);
+  res.cube_ms = sw.lapMs();
 
-  t0 = std::chrono::steady_clock::now();
   res.radiance = native ? projectSh9(*native) : projectSh9(cl, img);
   res.irradiance = irradianceCoefficients(res.radiance);
   res.sh_error = compareSh9(res.irradiance, res.cube);
@@ -86,7 +82,7 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
     res.window = hannWindow(res.window_cutoff);
     res.sh_error_windowed = compareSh9(res.irradiance, res.cube, res.window);
   }
-  res.sh_ms = msSince(t0);
+  res.sh_ms = sw.lapMs();
   return res;
 }
 

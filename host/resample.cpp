@@ -1,11 +1,11 @@
 #include "resample.h"
 
-#include <chrono>
 #include <algorithm>
 #include <cmath>
 
 #include "conventions.h"
 #include "mean_luminance.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -77,7 +77,7 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std
   const double yaw = src.yaw_deg * kPi / 180.0;
 
   std::vector<cl_float4> out(size_t(6) * n * n), outRem(out.size());
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch kernelTime;
   clCall([&] {
     auto input = [&](const auto& v) { return cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v); };
     // The source and its keep fractions are the large buffers: used in place (a CPU device keeps no copy).
@@ -121,7 +121,7 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std
     info->refine_dim = rd;
     info->fine_texels = fineCount;
     info->max_solid_angle_error = worstArea;
-    info->kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    info->kernel_ms = kernelTime.ms();
   }
   return cube;
 }

@@ -1,8 +1,9 @@
 #include "sh9.h"
 
-#include <chrono>
 #include <cmath>
 #include <vector>
+
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -35,7 +36,7 @@ Sh9 projectSh9(ClRuntime& cl, const EquirectImage& img, double* kernelMs) {
   }
   const double yaw = img.yaw_deg * kPi / 180.0;
   std::vector<float> rows(size_t(h) * 27);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch kernelTime;
   clCall([&] {
     auto input = [&](const std::vector<float>& v) { return cl.buffer(CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, v); };
     cl::Buffer src = input(img.rgb), rc = input(rowCos), rs = input(rowSin), ro = input(rowOmega),
@@ -58,7 +59,7 @@ Sh9 projectSh9(ClRuntime& cl, const EquirectImage& img, double* kernelMs) {
   for (int j = 0; j < h; ++j)
     for (int b = 0; b < 9; ++b)
       for (int c = 0; c < 3; ++c) sh[b][c] += rows[size_t(j) * 27 + 3 * b + c];
-  if (kernelMs) *kernelMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (kernelMs) *kernelMs = kernelTime.ms();
   return sh;
 }
 

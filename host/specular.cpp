@@ -1,12 +1,12 @@
 #include "specular.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "conventions.h"
 #include "cube_pyramid.h"
 #include "ggx_sampling.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -23,10 +23,6 @@ int autoCubeSize(int sourceWidth) {
 }
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 template <class T>
 cl::Buffer upload(ClRuntime& cl, const std::vector<T>& v) {
@@ -92,7 +88,7 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
   const int base = remainderBaseSize(n0);
   CubeMap remainder;
   if (cube) {
-    auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch boxTime;
     src.level0 = downsampleCube(*native, n0);
     CubeMap kept = *native;
     for (size_t t = 0; t < split.keep.size(); ++t)
@@ -101,7 +97,7 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
     int nb = n0;
     while (nb * 2 <= std::min(base, native->size) && native->size % (nb * 2) == 0) nb *= 2;
     remainder = downsampleCube(kept, nb);
-    src.resample.kernel_ms = msSince(t0);
+    src.resample.kernel_ms = boxTime.ms();
     src.resample.refine = 0;
     src.level0_method = "the input cube (" + std::to_string(native->size) + "^2 faces) box-filtered to " +
                         std::to_string(n0) + ": exact, its texels nest";
@@ -115,9 +111,9 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
     src.level0_method = "exact box filter: every source texel clipped against each cube texel";
   }
   // 3. The remainder's pyramid, and everything on the device.
-  auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch pyramidTime;
   const CubePyramid pyr = buildCubePyramid(remainder);
-  src.pyramid_ms = msSince(t0);
+  src.pyramid_ms = pyramidTime.ms();
   src.pyramid_sizes = pyr.sizes;
   src.pyramid_offsets = pyr.offsets;
   clCall([&] {
@@ -145,7 +141,7 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
   return clCall([&] {
     cl::Program& prog = cl.program("specular.cl");
     cl::Buffer dst = cl.buffer(CL_MEM_WRITE_ONLY, size_t(6) * n * n * sizeof(cl_float4));
-    auto t1 = std::chrono::steady_clock::now();
+    const Stopwatch kernelTime;
     if (p.method == "quadrature") {
       const int lv = int(std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), p.quadrature_face_size) -
                          src.pyramid_sizes.begin());
@@ -187,7 +183,7 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
       cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
     }
     CubeMap out = readCube(cl, dst, n);
-    if (kernelMs) *kernelMs = msSince(t1);
+    if (kernelMs) *kernelMs = kernelTime.ms();
     return out;
   });
 }

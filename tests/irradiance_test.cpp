@@ -2,13 +2,13 @@
 // (host/reference/sh9.cpp), and SH9's error against the cube.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "irradiance.h"
 #include "map_loader.h"
 #include "reference/sh9.h"
+#include "stopwatch.h"
 #include "test_support.h"
 
 using namespace envbake;
@@ -19,9 +19,9 @@ IrradianceResult bakeAndReport(const EquirectImage& img, const char* label, doub
   IrradianceSettings s;
   s.sh_window = "auto";
   const IrradianceResult r = bakeIrradiance(runtime(), img, s);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch sw;
   const std::vector<double> ref = reference::irradianceCube(reference::sourceTexels(img), r.cube.size);
-  const double refS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double refS = sw.seconds();
   const ErrorStats e = compareLuminance(r.cube.rgb, ref, 0.01);
   *cubeErr = e.rel_rmse;
   std::printf("[ measured ] irradiance %s %dx%d: cube relRMSE %.4f%% (worst %.3f%%, %d bright texels), %.0f ms; "

@@ -4,7 +4,6 @@
 
 #include <OpenImageIO/imageio.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -13,6 +12,7 @@
 
 #include "conventions.h"
 #include "preview.h"
+#include "stopwatch.h"
 #include "test_support.h"
 
 using namespace envbake;
@@ -425,17 +425,15 @@ TEST(Preview, RenderTime) {
   double best = 1e30;
   PreviewImage img;
   for (int run = 0; run < 3; ++run) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch sw;
     img = renderPreview(in);
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count());
+    best = std::min(best, sw.ms());
   }
   EXPECT_EQ(img.width, 824);
   EXPECT_EQ(img.height, 552);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch sw;
   const double lavg = logAverageLuminance(chain[0]);
-  const double exposureMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double exposureMs = sw.ms();
   EXPECT_EQ(lavg, img.log_average_luminance);
   std::cout << "[ measured ] of which logAverageLuminance over the 256 cube: " << exposureMs << " ms\n";
   const std::string path = (scratchFolder("preview_sky") / "preview.png").string();

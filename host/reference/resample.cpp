@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "conventions.h"
 #include "mean_luminance.h"
+#include "parallel_for.h"
 
 namespace envbake::reference {
 
@@ -184,37 +184,31 @@ std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, i
   const double meanY = meanLuminance(img);
   const auto [gridPhi, gridTheta] = startGrid(img, n);
   std::vector<std::array<double, 3>> out(texels.size());
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned th = 0; th < threads; ++th)
-    pool.emplace_back([&, th] {
-      for (size_t k = th; k < texels.size(); k += threads) {
-        const TexelId& t = texels[k];
-        const SourceWindow win = sourceWindow(img, n, t);
-        TexelClipper clip{img, n, (t.face * n + t.j) * n + t.i, maxDepth};
-        double acc[3] = {0, 0, 0}, areaSum = 0;
-        for (int j = win.j0; j <= win.j1; ++j)
-          for (int c = 0; c < win.count; ++c) {
-            const int i = ((win.c0 + c) % w + w) % w;
-            const float* L = img.at(i, j);
-            clip.maxDepth = splitDepth(L, meanY, maxDepth, extraDepth);
-            double area = 0;
-            for (int gj = 0; gj < gridTheta; ++gj) {
-              const double z0 = std::cos(kPi * (j + double(gj) / gridTheta) / h);
-              const double z1 = std::cos(kPi * (j + double(gj + 1) / gridTheta) / h);
-              for (int gi = 0; gi < gridPhi; ++gi) {
-                const double p0 = 2.0 * kPi * (i + double(gi) / gridPhi) / w - kPi;
-                const double p1 = 2.0 * kPi * (i + double(gi + 1) / gridPhi) / w - kPi;
-                area += clip.areaIn(p0, p1, z0, z1);
-              }
-            }
-            for (int ch = 0; ch < 3; ++ch) acc[ch] += L[ch] * area;
-            areaSum += area;
+  parallelFor(texels.size(), [&](size_t k) {
+    const TexelId& t = texels[k];
+    const SourceWindow win = sourceWindow(img, n, t);
+    TexelClipper clip{img, n, (t.face * n + t.j) * n + t.i, maxDepth};
+    double acc[3] = {0, 0, 0}, areaSum = 0;
+    for (int j = win.j0; j <= win.j1; ++j)
+      for (int c = 0; c < win.count; ++c) {
+        const int i = ((win.c0 + c) % w + w) % w;
+        const float* L = img.at(i, j);
+        clip.maxDepth = splitDepth(L, meanY, maxDepth, extraDepth);
+        double area = 0;
+        for (int gj = 0; gj < gridTheta; ++gj) {
+          const double z0 = std::cos(kPi * (j + double(gj) / gridTheta) / h);
+          const double z1 = std::cos(kPi * (j + double(gj + 1) / gridTheta) / h);
+          for (int gi = 0; gi < gridPhi; ++gi) {
+            const double p0 = 2.0 * kPi * (i + double(gi) / gridPhi) / w - kPi;
+            const double p1 = 2.0 * kPi * (i + double(gi + 1) / gridPhi) / w - kPi;
+            area += clip.areaIn(p0, p1, z0, z1);
           }
-        for (int ch = 0; ch < 3; ++ch) out[k][ch] = areaSum > 0 ? acc[ch] / areaSum : 0.0;
+        }
+        for (int ch = 0; ch < 3; ++ch) acc[ch] += L[ch] * area;
+        areaSum += area;
       }
-    });
-  for (auto& th : pool) th.join();
+    for (int ch = 0; ch < 3; ++ch) out[k][ch] = areaSum > 0 ? acc[ch] / areaSum : 0.0;
+  });
   return out;
 }
 

@@ -1,7 +1,6 @@
 #include "reference/sh9.h"
 
-#include <algorithm>
-#include <thread>
+#include "parallel_for.h"
 
 namespace envbake::reference {
 
@@ -26,23 +25,17 @@ std::array<std::array<double, 3>, 9> projectSh9(const SourceTexels& src) {
 
 std::vector<double> irradianceCube(const SourceTexels& src, int n) {
   std::vector<double> out(size_t(6) * n * n * 3, 0.0);
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned th = 0; th < threads; ++th)
-    pool.emplace_back([&, th] {
-      for (size_t k = th; k < size_t(6) * n * n; k += threads) {
-        const int f = int(k / (size_t(n) * n)), j = int(k / n % n), i = int(k % n);
-        const Vec3 nrm = normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
-        double acc[3] = {0, 0, 0};
-        for (size_t t = 0; t < src.dir.size(); ++t) {
-          const double c = dot(nrm, src.dir[t]);
-          if (c <= 0) continue;
-          for (int ch = 0; ch < 3; ++ch) acc[ch] += src.rgb[t][ch] * c * src.omega[t];
-        }
-        for (int ch = 0; ch < 3; ++ch) out[3 * k + ch] = acc[ch] / kPi;
-      }
-    });
-  for (auto& t : pool) t.join();
+  parallelFor(size_t(6) * n * n, [&](size_t k) {
+    const int f = int(k / (size_t(n) * n)), j = int(k / n % n), i = int(k % n);
+    const Vec3 nrm = normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+    double acc[3] = {0, 0, 0};
+    for (size_t t = 0; t < src.dir.size(); ++t) {
+      const double c = dot(nrm, src.dir[t]);
+      if (c <= 0) continue;
+      for (int ch = 0; ch < 3; ++ch) acc[ch] += src.rgb[t][ch] * c * src.omega[t];
+    }
+    for (int ch = 0; ch < 3; ++ch) out[3 * k + ch] = acc[ch] / kPi;
+  });
   return out;
 }
 

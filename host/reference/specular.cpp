@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <thread>
+
+#include "parallel_for.h"
 
 namespace envbake::reference {
 
@@ -69,17 +70,11 @@ std::array<double, 3> prefilteredRadiance(const SourceTexels& src, Vec3 r, doubl
 std::vector<std::array<double, 3>> prefilteredTexels(const SourceTexels& src, int n, double alpha,
                                                      const std::vector<TexelId>& texels) {
   std::vector<std::array<double, 3>> out(texels.size());
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      for (size_t k = t; k < texels.size(); k += threads) {
-        const TexelId& x = texels[k];
-        const Vec3 d = normalize(cubeDirection(x.face, texelCoord(x.i, n), texelCoord(x.j, n)));
-        out[k] = prefilteredRadiance(src, d, alpha);
-      }
-    });
-  for (auto& th : pool) th.join();
+  parallelFor(texels.size(), [&](size_t k) {
+    const TexelId& x = texels[k];
+    const Vec3 d = normalize(cubeDirection(x.face, texelCoord(x.i, n), texelCoord(x.j, n)));
+    out[k] = prefilteredRadiance(src, d, alpha);
+  });
   return out;
 }
 
