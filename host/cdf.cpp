@@ -98,6 +98,71 @@ void buildAlias(const std::vector<double>& p, std::vector<float>& prob, std::vec
   for (uint32_t k : small) prob[k] = 1.0f;
 }
 
+// The device's part: the weights w_ij (mode 0 plain, 1 compensated, 2 uniform over the sphere), each row's CDF
+// (conditional, H x (W + 1)) and each row's sum. The vectors come sized.
+void runCdfKernels(ClRuntime& cl, const EquirectImage& grid, const std::vector<float>& rowSin, double meanLuminance,
+                   int mode, std::vector<float>& weights, std::vector<float>& conditional,
+                   std::vector<float>& rowSums) {
+  const int W = grid.width, H = grid.height;
+  clCall([&] {
+    cl::Buffer rgb = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, grid.rgb);
+    cl::Buffer sinBuf = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, rowSin);
+    cl::Buffer wBuf = cl.buffer(CL_MEM_READ_WRITE, weights.size() * sizeof(float));
+    cl::Buffer cBuf = cl.buffer(CL_MEM_WRITE_ONLY, conditional.size() * sizeof(float));
+    cl::Buffer rBuf = cl.buffer(CL_MEM_WRITE_ONLY, rowSums.size() * sizeof(float));
+    cl::Program& prog = cl.program("cdf.cl");
+    cl::Kernel kw(prog, "cdf_weights");
+    int arg = 0;
+    kw.setArg(arg++, rgb);
+    kw.setArg(arg++, cl_int(W));
+    kw.setArg(arg++, cl_int(H));
+    kw.setArg(arg++, sinBuf);
+    kw.setArg(arg++, cl_float(meanLuminance));
+    kw.setArg(arg++, cl_int(mode));  // 0 plain, 1 compensated, 2 uniform over the sphere
+    kw.setArg(arg++, wBuf);
+    cl.queue().enqueueNDRangeKernel(kw, cl::NullRange, cl::NDRange(size_t(W), size_t(H)));
+    cl::Kernel kr(prog, "cdf_rows");
+    kr.setArg(0, wBuf);
+    kr.setArg(1, cl_int(W));
+    kr.setArg(2, cl_int(H));
+    kr.setArg(3, cBuf);
+    kr.setArg(4, rBuf);
+    cl.queue().enqueueNDRangeKernel(kr, cl::NullRange, cl::NDRange(size_t(H)));
+    cl.queue().enqueueReadBuffer(wBuf, CL_FALSE, 0, weights.size() * sizeof(float), weights.data());
+    cl.queue().enqueueReadBuffer(cBuf, CL_FALSE, 0, conditional.size() * sizeof(float), conditional.data());
+    cl.queue().enqueueReadBuffer(rBuf, CL_TRUE, 0, rowSums.size() * sizeof(float), rowSums.data());
+    return 0;
+  });
+}
+
+// The marginal over rows: row_integrals (1/W) sum_i w_ij, their CDF (marginal) and the whole integral.
+void buildMarginal(const std::vector<float>& rowSums, CdfTables& t) {
+  const int W = t.width, H = t.height;
+  t.row_integrals.resize(H);
+  t.marginal.assign(H + 1, 0.0f);
+  std::vector<double> rowInt(H), m(H + 1, 0.0);
+  for (int j = 0; j < H; ++j) {
+    rowInt[j] = double(rowSums[j]) / W;
+    t.row_integrals[j] = float(rowInt[j]);
+    m[j + 1] = m[j] + rowInt[j] / H;
+  }
+  t.integral = m[H];
+  for (int j = 1; j < H; ++j) t.marginal[j] = float(std::min(1.0, m[j] / t.integral));
+  t.marginal[H] = 1.0f;
+}
+
+// pdf = w / integral, and when alias, Vose's tables over the texel probabilities w / (integral W H).
+void buildPdf(const std::vector<float>& weights, bool alias, CdfTables& t) {
+  t.pdf.resize(weights.size());
+  for (size_t k = 0; k < weights.size(); ++k) t.pdf[k] = float(weights[k] / t.integral);
+  if (alias) {
+    std::vector<double> p(weights.size());
+    const double sum = t.integral * double(t.width) * t.height;
+    for (size_t k = 0; k < p.size(); ++k) p[k] = weights[k] / sum;
+    buildAlias(p, t.alias_probability, t.alias_index);
+  }
+}
+
 }  // namespace
 
 CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSettings& s) {
@@ -114,68 +179,20 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
 
   std::vector<float> weights(size_t(W) * H), rowSums(H);
   t.conditional.resize(size_t(H) * (W + 1));
-  auto runKernels = [&](int mode) {
-    clCall([&] {
-      cl::Buffer rgb = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, grid.rgb);
-      cl::Buffer sinBuf = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, rowSin);
-      cl::Buffer wBuf = cl.buffer(CL_MEM_READ_WRITE, weights.size() * sizeof(float));
-      cl::Buffer cBuf = cl.buffer(CL_MEM_WRITE_ONLY, t.conditional.size() * sizeof(float));
-      cl::Buffer rBuf = cl.buffer(CL_MEM_WRITE_ONLY, rowSums.size() * sizeof(float));
-      cl::Program& prog = cl.program("cdf.cl");
-      cl::Kernel kw(prog, "cdf_weights");
-      int arg = 0;
-      kw.setArg(arg++, rgb);
-      kw.setArg(arg++, cl_int(W));
-      kw.setArg(arg++, cl_int(H));
-      kw.setArg(arg++, sinBuf);
-      kw.setArg(arg++, cl_float(t.mean_luminance));
-      kw.setArg(arg++, cl_int(mode));  // 0 plain, 1 compensated, 2 uniform over the sphere
-      kw.setArg(arg++, wBuf);
-      cl.queue().enqueueNDRangeKernel(kw, cl::NullRange, cl::NDRange(size_t(W), size_t(H)));
-      cl::Kernel kr(prog, "cdf_rows");
-      kr.setArg(0, wBuf);
-      kr.setArg(1, cl_int(W));
-      kr.setArg(2, cl_int(H));
-      kr.setArg(3, cBuf);
-      kr.setArg(4, rBuf);
-      cl.queue().enqueueNDRangeKernel(kr, cl::NullRange, cl::NDRange(size_t(H)));
-      cl.queue().enqueueReadBuffer(wBuf, CL_FALSE, 0, weights.size() * sizeof(float), weights.data());
-      cl.queue().enqueueReadBuffer(cBuf, CL_FALSE, 0, t.conditional.size() * sizeof(float), t.conditional.data());
-      cl.queue().enqueueReadBuffer(rBuf, CL_TRUE, 0, rowSums.size() * sizeof(float), rowSums.data());
-      return 0;
-    });
-  };
   const Stopwatch kernelTime;
-  runKernels(s.mis_compensation ? 1 : 0);
+  runCdfKernels(cl, grid, rowSin, t.mean_luminance, s.mis_compensation ? 1 : 0, weights, t.conditional, rowSums);
   double total = 0;
   for (float r : rowSums) total += r;
   if (!(total > 0)) {
     // No weight anywhere (a black map, or compensation removed everything): uniform over the sphere.
     t.uniform = true;
-    runKernels(2);
+    runCdfKernels(cl, grid, rowSin, t.mean_luminance, 2, weights, t.conditional, rowSums);
   }
   t.kernel_ms = kernelTime.ms();
 
   hostTime.restart();
-  t.row_integrals.resize(H);
-  t.marginal.assign(H + 1, 0.0f);
-  std::vector<double> rowInt(H), m(H + 1, 0.0);
-  for (int j = 0; j < H; ++j) {
-    rowInt[j] = double(rowSums[j]) / W;
-    t.row_integrals[j] = float(rowInt[j]);
-    m[j + 1] = m[j] + rowInt[j] / H;
-  }
-  t.integral = m[H];
-  for (int j = 1; j < H; ++j) t.marginal[j] = float(std::min(1.0, m[j] / t.integral));
-  t.marginal[H] = 1.0f;
-  t.pdf.resize(weights.size());
-  for (size_t k = 0; k < weights.size(); ++k) t.pdf[k] = float(weights[k] / t.integral);
-  if (s.alias) {
-    std::vector<double> p(weights.size());
-    const double sum = t.integral * double(W) * H;
-    for (size_t k = 0; k < p.size(); ++k) p[k] = weights[k] / sum;
-    buildAlias(p, t.alias_probability, t.alias_index);
-  }
+  buildMarginal(rowSums, t);
+  buildPdf(weights, s.alias, t);
   t.host_ms += hostTime.ms();
   return t;
 }
@@ -191,19 +208,18 @@ void appendLittleEndian(std::string& out, const T* data, size_t count) {
     for (size_t k = 0; k < count; ++k) std::reverse(&out[start + k * sizeof(T)], &out[start + (k + 1) * sizeof(T)]);
 }
 
-}  // namespace
+// One array of the binary file: its name, element type, shape, data and what it holds.
+struct CdfArray {
+  const char* name;
+  const char* dtype;
+  int rows, cols;
+  const void* data;
+  size_t elem;
+  const char* meaning;
+};
 
-std::string writeCdfBinary(const std::string& path, const CdfTables& t) {
-  using json = nlohmann::ordered_json;
-  struct Array {
-    const char* name;
-    const char* dtype;
-    int rows, cols;
-    const void* data;
-    size_t elem;
-    const char* meaning;
-  };
-  std::vector<Array> arrays{
+std::vector<CdfArray> cdfArrays(const CdfTables& t) {
+  std::vector<CdfArray> arrays{
       {"conditional", "float32", t.height, t.width + 1, t.conditional.data(), 4,
        "row j: the CDF over u of row j's texels, entry i = sum of the first i weights / the row's sum"},
       {"marginal", "float32", 1, t.height + 1, t.marginal.data(), 4, "the CDF over rows of row_integrals"},
@@ -214,34 +230,44 @@ std::string writeCdfBinary(const std::string& path, const CdfTables& t) {
                       "texel k = j W + i is kept with this probability, else its alias is taken"});
     arrays.push_back({"alias_index", "uint32", t.height, t.width, t.alias_index.data(), 4, "the alias of texel k"});
   }
+  return arrays;
+}
+
+// The JSON header with the arrays laid out from byte `base` on, each at a multiple of 16.
+std::string cdfHeader(const CdfTables& t, const std::vector<CdfArray>& arrays, size_t base) {
+  using json = nlohmann::ordered_json;
+  json a = json::array();
+  size_t off = base;
+  for (const CdfArray& x : arrays) {
+    const size_t bytes = size_t(x.rows) * x.cols * x.elem;
+    a.push_back({{"name", x.name}, {"dtype", x.dtype}, {"shape", {x.rows, x.cols}}, {"offset", off},
+                 {"bytes", bytes}, {"meaning", x.meaning}});
+    off += (bytes + 15) / 16 * 16;
+  }
+  return json{{"format", "envbake-cdf"},
+              {"version", 1},
+              {"byte_order", "little-endian"},
+              {"width", t.width},
+              {"height", t.height},
+              {"weight", t.compensated ? "max(max(Y, 0) - mean Y, 0) sin(theta_j) (MIS-compensated)"
+                                       : "max(Y, 0) sin(theta_j)"},
+              {"integral", t.integral},
+              {"uniform", t.uniform},
+              {"texel", "i = column (u = (i + 0.5) / W, phi = 2 pi u - pi), j = row (v = (j + 0.5) / H, theta = pi v)"},
+              {"pdf_solid_angle", "pdf_uv(u, v) / (2 pi^2 sin(theta))"},
+              {"arrays", a}}
+      .dump();
+}
+
+}  // namespace
+
+std::string writeCdfBinary(const std::string& path, const CdfTables& t) {
+  const std::vector<CdfArray> arrays = cdfArrays(t);
   // Offsets depend on the header's length, which depends on the offsets: settle them with a fixed-width header.
-  auto header = [&](size_t base) {
-    json a = json::array();
-    size_t off = base;
-    for (const Array& x : arrays) {
-      const size_t bytes = size_t(x.rows) * x.cols * x.elem;
-      a.push_back({{"name", x.name}, {"dtype", x.dtype}, {"shape", {x.rows, x.cols}}, {"offset", off},
-                   {"bytes", bytes}, {"meaning", x.meaning}});
-      off += (bytes + 15) / 16 * 16;
-    }
-    return json{{"format", "envbake-cdf"},
-                {"version", 1},
-                {"byte_order", "little-endian"},
-                {"width", t.width},
-                {"height", t.height},
-                {"weight", t.compensated ? "max(max(Y, 0) - mean Y, 0) sin(theta_j) (MIS-compensated)"
-                                         : "max(Y, 0) sin(theta_j)"},
-                {"integral", t.integral},
-                {"uniform", t.uniform},
-                {"texel", "i = column (u = (i + 0.5) / W, phi = 2 pi u - pi), j = row (v = (j + 0.5) / H, theta = pi v)"},
-                {"pdf_solid_angle", "pdf_uv(u, v) / (2 pi^2 sin(theta))"},
-                {"arrays", a}}
-        .dump();
-  };
   size_t base = 0;
   std::string h;
   for (int it = 0; it < 4; ++it) {
-    h = header(base);
+    h = cdfHeader(t, arrays, base);
     const size_t need = (12 + h.size() + 15) / 16 * 16;
     if (need == base) break;
     base = need;
@@ -251,7 +277,7 @@ std::string writeCdfBinary(const std::string& path, const CdfTables& t) {
   appendLittleEndian(out, &len, 1);
   out += h;
   out.resize(base, ' ');
-  for (const Array& x : arrays) {
+  for (const CdfArray& x : arrays) {
     const size_t count = size_t(x.rows) * x.cols;
     if (x.elem == 4 && std::string(x.dtype) == "uint32")
       appendLittleEndian(out, static_cast<const uint32_t*>(x.data), count);

@@ -165,20 +165,10 @@ struct BakeOptions {
   std::string out;  // overrides the job file's output_dir (relative to the working folder)
 };
 
-int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
-  // Large buffers (maps, cubes, tables) straight from and back to the system, so a long batch of different maps
-  // does not leave a fragmented heap behind.
-  mallopt(M_MMAP_THRESHOLD, 1 << 20);
-  const std::string& deviceOverride = opt.device;
+// Which jobs of the file this run bakes: those --only names (each must be a job) in this --shard's share.
+// kExitOk, or kExitInvalid with the reason on stderr.
+int selectJobs(const JobFile& file, const std::string& jobFile, const BakeOptions& opt, std::vector<const Job*>& jobs) {
   const std::vector<std::string>& only = opt.only;
-  const bool quiet = opt.quiet;
-  ParsedJobFile parsed = parseJobFile(jobFile);
-  if (!parsed.ok()) {
-    for (auto& e : parsed.errors) std::cerr << "envbake: " << e.str() << "\n";
-    std::cerr << "envbake: " << parsed.errors.size() << " problem(s) in " << jobFile << "; nothing was baked\n";
-    return kExitInvalid;
-  }
-  if (!opt.out.empty()) parsed.file.output_dir = std::filesystem::absolute(opt.out).lexically_normal().string();
   int shardI = 0, shardN = 1;
   if (!opt.shard.empty()) {
     if (std::sscanf(opt.shard.c_str(), "%d/%d", &shardI, &shardN) != 2 || shardN < 1 || shardI < 1 || shardI > shardN) {
@@ -186,20 +176,149 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
       return kExitInvalid;
     }
   }
-  std::vector<const Job*> jobs;
-  for (auto& j : parsed.file.jobs)
+  for (auto& j : file.jobs)
     if ((only.empty() || std::find(only.begin(), only.end(), j.name) != only.end()) &&
         (shardN == 1 || int(nameHash(j.name) % uint64_t(shardN)) == shardI - 1))
       jobs.push_back(&j);
   for (auto& o : only) {
     bool found = false;
-    for (auto& j : parsed.file.jobs) found |= j.name == o;
+    for (auto& j : file.jobs) found |= j.name == o;
     if (!found) {
       std::cerr << "envbake: --only " << o << ": no job of that name in " << jobFile << "\n";
       return kExitInvalid;
     }
   }
-  const std::string device = deviceOverride.empty() ? parsed.file.device : deviceOverride;
+  return kExitOk;
+}
+
+// The selected jobs baked by opt.jobs host threads sharing one device, each skipped when up to date (unless
+// --force). Progress goes to stderr: on a terminal one status line that follows the work, else a line a stage.
+class BatchRun {
+ public:
+  BatchRun(ClRuntime& cl, const JobFile& file, const std::vector<const Job*>& jobs, const BakeOptions& opt,
+           const BakeRunOptions& run)
+      : cl_(cl), file_(file), jobs_(jobs), opt_(opt), run_(run), results_(jobs.size()),
+        statusLine_(!opt.verbose && !opt.quiet && isatty(2)) {}
+
+  std::vector<JobResult> bakeAll() {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < std::max(1, std::min<int>(opt_.jobs, int(jobs_.size()))); ++t)
+      pool.emplace_back([this] { work(); });
+    for (auto& t : pool) t.join();
+    if (statusLine_) std::cerr << "\r\033[K";
+    return std::move(results_);
+  }
+
+ private:
+  void say(const std::string& line) {
+    std::lock_guard lock(printMutex_);
+    std::cerr << (statusLine_ ? "\r\033[K" : "") << line << "\n";
+  }
+
+  void progress(size_t index, const std::string& name, const std::string& stage) {
+    if (opt_.quiet) return;
+    const std::string line =
+        "envbake: [" + std::to_string(index) + "/" + std::to_string(jobs_.size()) + "] " + name + ": " + stage;
+    if (statusLine_) {
+      // On a terminal: one line that follows the work, with the overall count.
+      std::lock_guard lock(printMutex_);
+      std::cerr << "\r\033[K" << line << " (" << done_.load() << " of " << jobs_.size() << " done)" << std::flush;
+    } else {
+      say(line);
+    }
+  }
+
+  JobResult bakeOne(const Job& j, size_t index) {
+    auto progressFn = [&](const std::string& name, const std::string& stage) { progress(index, name, stage); };
+    std::string why;
+    JobResult r;
+    if (!opt_.force && upToDate(file_, j, why, run_)) {
+      r.name = j.name;
+      r.ok = r.skipped = true;
+      r.reason = why;
+      r.output_dir = (std::filesystem::path(file_.output_dir) / j.name).string();
+      progressFn(j.name, "skipped (" + why + ")");
+    } else {
+      r = bakeJob(cl_, file_, j, progressFn, run_);
+      r.reason = opt_.force ? "--force" : why;
+    }
+    return r;
+  }
+
+  void work() {
+    for (size_t k; (k = next_++) < jobs_.size();) {
+      JobResult r = bakeOne(*jobs_[k], k + 1);
+      if (!r.ok) say("envbake: job " + r.name + " failed: " + r.error);
+      else if (!opt_.quiet)
+        for (auto& w : r.warnings) say("envbake: " + r.name + ": warning: " + w);
+      results_[k] = std::move(r);
+      ++done_;
+      // Give the job's freed memory back, so a long batch stays at the size of its largest job.
+      malloc_trim(0);
+    }
+  }
+
+  ClRuntime& cl_;
+  const JobFile& file_;
+  const std::vector<const Job*>& jobs_;
+  const BakeOptions& opt_;
+  const BakeRunOptions& run_;
+  std::vector<JobResult> results_;
+  const bool statusLine_;
+  std::mutex printMutex_;
+  std::atomic<size_t> next_{0}, done_{0};
+};
+
+// The table of results on stdout.
+void printResults(const std::vector<JobResult>& results) {
+  std::cout << std::left << std::setw(24) << "job" << std::setw(9) << "status" << std::setw(10) << "seconds"
+            << std::setw(10) << "warnings" << "why / manifest or error\n";
+  for (auto& r : results) {
+    const char* status = !r.ok ? "FAILED" : r.skipped ? "skipped" : "baked";
+    std::cout << std::left << std::setw(24) << r.name << std::setw(9) << status << std::setw(10) << std::fixed
+              << std::setprecision(2) << r.seconds << std::setw(10) << r.warnings.size() << r.reason << ": "
+              << (r.ok ? r.output_dir + "/manifest.json" : r.error) << "\n";
+  }
+}
+
+// <output_dir>/report.json: the run and every job's outcome. A failure to write it is said, not fatal.
+void writeReport(const JobFile& file, const std::string& jobFile, const BakeOptions& opt,
+                 const std::vector<JobResult>& results, int failed) {
+  nlohmann::ordered_json report = nlohmann::ordered_json::array();
+  for (auto& r : results) {
+    const char* status = !r.ok ? "FAILED" : r.skipped ? "skipped" : "baked";
+    report.push_back({{"name", r.name}, {"status", status}, {"reason", r.reason}, {"seconds", r.seconds},
+                      {"warnings", r.warnings}, {"error", r.ok ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.error)},
+                      {"manifest", r.ok ? nlohmann::ordered_json(r.output_dir + "/manifest.json") : nlohmann::ordered_json(nullptr)}});
+  }
+  try {
+    std::filesystem::create_directories(file.output_dir);
+    const nlohmann::ordered_json doc{{"envbake_version", ENVBAKE_VERSION},
+                                     {"envbake_commit", buildCommit()},
+                                     {"job_file", std::filesystem::absolute(jobFile).string()},
+                                     {"shard", opt.shard.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(opt.shard)},
+                                     {"failed", failed},
+                                     {"jobs", report}};
+    writeTextAtomically((std::filesystem::path(file.output_dir) / "report.json").string(), doc.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::cerr << "envbake: report.json: " << e.what() << "\n";
+  }
+}
+
+int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
+  // Large buffers (maps, cubes, tables) straight from and back to the system, so a long batch of different maps
+  // does not leave a fragmented heap behind.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  ParsedJobFile parsed = parseJobFile(jobFile);
+  if (!parsed.ok()) {
+    for (auto& e : parsed.errors) std::cerr << "envbake: " << e.str() << "\n";
+    std::cerr << "envbake: " << parsed.errors.size() << " problem(s) in " << jobFile << "; nothing was baked\n";
+    return kExitInvalid;
+  }
+  if (!opt.out.empty()) parsed.file.output_dir = std::filesystem::absolute(opt.out).lexically_normal().string();
+  std::vector<const Job*> jobs;
+  if (selectJobs(parsed.file, jobFile, opt, jobs) != kExitOk) return kExitInvalid;
+  const std::string device = opt.device.empty() ? parsed.file.device : opt.device;
   std::unique_ptr<ClRuntime> cl;
   try {
     cl = std::make_unique<ClRuntime>(device);
@@ -207,86 +326,16 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
     std::cerr << "envbake: device: " << e.what() << "\n";
     return kExitJobFailed;
   }
-  if (!quiet)
+  if (!opt.quiet)
     std::cerr << "envbake: device " << cl->info().name << " (" << cl->info().platform << ", " << cl->info().type
               << ")\n";
   BakeRunOptions run;
   run.preview = opt.preview == "on";
+  const std::vector<JobResult> results = BatchRun(*cl, parsed.file, jobs, opt, run).bakeAll();
   int failed = 0;
-  std::vector<JobResult> results(jobs.size());
-  std::mutex printMutex;
-  std::atomic<size_t> next{0}, done{0};
-  const bool statusLine = !opt.verbose && !quiet && isatty(2);
-  auto worker = [&] {
-    for (size_t k; (k = next++) < jobs.size();) {
-      const Job* j = jobs[k];
-      const size_t index = k + 1;
-      auto say = [&](const std::string& line) {
-        std::lock_guard lock(printMutex);
-        std::cerr << (statusLine ? "\r\033[K" : "") << line << "\n";
-      };
-      auto progress = [&](const std::string& name, const std::string& stage) {
-        if (quiet) return;
-        const std::string line =
-            "envbake: [" + std::to_string(index) + "/" + std::to_string(jobs.size()) + "] " + name + ": " + stage;
-        if (statusLine) {
-          // On a terminal: one line that follows the work, with the overall count.
-          std::lock_guard lock(printMutex);
-          std::cerr << "\r\033[K" << line << " (" << done.load() << " of " << jobs.size() << " done)" << std::flush;
-        } else {
-          say(line);
-        }
-      };
-      std::string why;
-      JobResult r;
-      if (!opt.force && upToDate(parsed.file, *j, why, run)) {
-        r.name = j->name;
-        r.ok = r.skipped = true;
-        r.reason = why;
-        r.output_dir = (std::filesystem::path(parsed.file.output_dir) / j->name).string();
-        progress(j->name, "skipped (" + why + ")");
-      } else {
-        r = bakeJob(*cl, parsed.file, *j, progress, run);
-        r.reason = opt.force ? "--force" : why;
-      }
-      if (!r.ok) say("envbake: job " + r.name + " failed: " + r.error);
-      else if (!quiet)
-        for (auto& w : r.warnings) say("envbake: " + r.name + ": warning: " + w);
-      results[k] = std::move(r);
-      ++done;
-      // Give the job's freed memory back, so a long batch stays at the size of its largest job.
-      malloc_trim(0);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, std::min<int>(opt.jobs, int(jobs.size()))); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (statusLine) std::cerr << "\r\033[K";
   for (const JobResult& r : results) failed += !r.ok;
-  std::cout << std::left << std::setw(24) << "job" << std::setw(9) << "status" << std::setw(10) << "seconds"
-            << std::setw(10) << "warnings" << "why / manifest or error\n";
-  nlohmann::ordered_json report = nlohmann::ordered_json::array();
-  for (auto& r : results) {
-    const char* status = !r.ok ? "FAILED" : r.skipped ? "skipped" : "baked";
-    std::cout << std::left << std::setw(24) << r.name << std::setw(9) << status << std::setw(10) << std::fixed
-              << std::setprecision(2) << r.seconds << std::setw(10) << r.warnings.size() << r.reason << ": "
-              << (r.ok ? r.output_dir + "/manifest.json" : r.error) << "\n";
-    report.push_back({{"name", r.name}, {"status", status}, {"reason", r.reason}, {"seconds", r.seconds},
-                      {"warnings", r.warnings}, {"error", r.ok ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.error)},
-                      {"manifest", r.ok ? nlohmann::ordered_json(r.output_dir + "/manifest.json") : nlohmann::ordered_json(nullptr)}});
-  }
-  try {
-    std::filesystem::create_directories(parsed.file.output_dir);
-    const nlohmann::ordered_json doc{{"envbake_version", ENVBAKE_VERSION},
-                                     {"envbake_commit", buildCommit()},
-                                     {"job_file", std::filesystem::absolute(jobFile).string()},
-                                     {"shard", opt.shard.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(opt.shard)},
-                                     {"failed", failed},
-                                     {"jobs", report}};
-    writeTextAtomically((std::filesystem::path(parsed.file.output_dir) / "report.json").string(), doc.dump(2) + "\n");
-  } catch (const std::exception& e) {
-    std::cerr << "envbake: report.json: " << e.what() << "\n";
-  }
+  printResults(results);
+  writeReport(parsed.file, jobFile, opt, results, failed);
   return failed ? kExitJobFailed : kExitOk;
 }
 
@@ -335,17 +384,7 @@ int cmdDevices() {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"envbake " ENVBAKE_VERSION ": bakes HDR environment maps into image-based-lighting assets on OpenCL.\n"
-               "Exit codes: 0 all jobs succeeded, 1 some job failed (others still ran), 2 invalid job file or "
-               "command line."};
-  app.set_version_flag("--version", std::string("envbake " ENVBAKE_VERSION " (commit ") + buildCommit() + ")");
-  app.require_subcommand(1);
-
-  std::string jobFile, mapPath;
-  BakeOptions opt;
+CLI::App* addBakeCommand(CLI::App& app, std::string& jobFile, BakeOptions& opt) {
   auto* bake = app.add_subcommand("bake", "Bake every job of a YAML job file (skipping jobs whose outputs are up to date)");
   bake->add_option("JOBFILE", jobFile, "the job file (README.md, \"Job files\")")->required();
   bake->add_option("--device", opt.device, "auto | cpu | gpu | \"<platform substring>:<index>\" (overrides the file)");
@@ -360,32 +399,62 @@ int main(int argc, char** argv) {
                                              "shaded with the baked maps; default on)")
       ->check(CLI::IsMember({"on", "off"}));
   bake->add_option("--out", opt.out, "write the job folders here instead of the job file's output_dir");
-  std::string chartSamples, chartMethods, chartOut;
-  int chartTexels = 1500;
+  return bake;
+}
+
+// `envbake chart`'s options.
+struct ChartArgs {
+  std::string samples, methods, out;
+  int texels = 1500;
+  std::string cmgen = "auto";
+};
+
+CLI::App* addChartCommand(CLI::App& app, std::string& jobFile, std::string& device, ChartArgs& a) {
   auto* chart = app.add_subcommand("chart", "Chart speed against accuracy: every method and draw count per level, "
                                             "timed and measured against the CPU reference");
   chart->add_option("JOBFILE", jobFile, "the job file")->required();
-  chart->add_option("--samples", chartSamples, "FIS draw counts, e.g. 16,32,64 (default 16 ... 4096)");
-  chart->add_option("--methods", chartMethods, "fis,quadrature,auto (default all)");
-  chart->add_option("--out", chartOut, "output folder (default <output_dir>/chart)");
-  chart->add_option("--texels", chartTexels, "reference texels per level above face 16 (default 1500)");
-  chart->add_option("--device", opt.device, "OpenCL device");
-  std::string chartCmgen = "auto";
-  chart->add_option("--cmgen", chartCmgen, "auto (cmgen on PATH, if any) | off | PATH: Filament's cmgen, run on each "
-                                           "file input in the same run, its levels measured the same way");
-  std::vector<std::string> verifyDirs;
-  VerifyOptions verifyOpt;
+  chart->add_option("--samples", a.samples, "FIS draw counts, e.g. 16,32,64 (default 16 ... 4096)");
+  chart->add_option("--methods", a.methods, "fis,quadrature,auto (default all)");
+  chart->add_option("--out", a.out, "output folder (default <output_dir>/chart)");
+  chart->add_option("--texels", a.texels, "reference texels per level above face 16 (default 1500)");
+  chart->add_option("--device", device, "OpenCL device");
+  chart->add_option("--cmgen", a.cmgen, "auto (cmgen on PATH, if any) | off | PATH: Filament's cmgen, run on each "
+                                        "file input in the same run, its levels measured the same way");
+  return chart;
+}
+
+CLI::App* addVerifyCommand(CLI::App& app, std::vector<std::string>& dirs, VerifyOptions& v, bool& quiet) {
   auto* verify = app.add_subcommand(
       "verify", "Check a finished bake against the CPU reference from its files alone: every product's level on a "
                 "fixed subset of texels (face centres, edges, corners); exit 1 when a level misses the manifest's "
                 "error target or a file is missing or not finite, 2 when there is no readable manifest");
-  verify->add_option("JOBDIR", verifyDirs, "a job's output folder, e.g. out/demo (or its manifest.json); repeatable")
+  verify->add_option("JOBDIR", dirs, "a job's output folder, e.g. out/demo (or its manifest.json); repeatable")
       ->required();
-  verify->add_option("--texels", verifyOpt.texels, "reference texels per level above face 16 (default 600)")
+  verify->add_option("--texels", v.texels, "reference texels per level above face 16 (default 600)")
       ->check(CLI::Range(16, 1000000));
-  verify->add_option("--input", verifyOpt.input, "the input map's path, when it moved since the bake");
-  verify->add_option("--device", verifyOpt.device, "OpenCL device, used only to regenerate a procedural input");
-  verify->add_flag("-q,--quiet", opt.quiet, "no progress lines");
+  verify->add_option("--input", v.input, "the input map's path, when it moved since the bake");
+  verify->add_option("--device", v.device, "OpenCL device, used only to regenerate a procedural input");
+  verify->add_flag("-q,--quiet", quiet, "no progress lines");
+  return verify;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"envbake " ENVBAKE_VERSION ": bakes HDR environment maps into image-based-lighting assets on OpenCL.\n"
+               "Exit codes: 0 all jobs succeeded, 1 some job failed (others still ran), 2 invalid job file or "
+               "command line."};
+  app.set_version_flag("--version", std::string("envbake " ENVBAKE_VERSION " (commit ") + buildCommit() + ")");
+  app.require_subcommand(1);
+
+  std::string jobFile, mapPath;
+  BakeOptions opt;
+  auto* bake = addBakeCommand(app, jobFile, opt);
+  ChartArgs chartArgs;
+  auto* chart = addChartCommand(app, jobFile, opt.device, chartArgs);
+  std::vector<std::string> verifyDirs;
+  VerifyOptions verifyOpt;
+  auto* verify = addVerifyCommand(app, verifyDirs, verifyOpt, opt.quiet);
   auto* check = app.add_subcommand("check", "Validate a job file and exit (0 valid, 2 invalid); bakes nothing");
   check->add_option("JOBFILE", jobFile, "the job file")->required();
 
@@ -403,7 +472,9 @@ int main(int argc, char** argv) {
   if (*bake) return cmdBake(jobFile, opt);
   if (*check) return cmdCheck(jobFile);
   if (*verify) return cmdVerify(verifyDirs, verifyOpt, opt.quiet);
-  if (*chart) return cmdChart(jobFile, opt.device, chartSamples, chartMethods, chartOut, chartTexels, chartCmgen);
+  if (*chart)
+    return cmdChart(jobFile, opt.device, chartArgs.samples, chartArgs.methods, chartArgs.out, chartArgs.texels,
+                    chartArgs.cmgen);
   if (*info) return cmdInfo(mapPath);
   return cmdDevices();
 }

@@ -34,32 +34,40 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, ResampleI
   return resampleToCube(cl, src, n, std::vector<float>(src.texels(), 1.0f), unused, info);
 }
 
-CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std::vector<float>& keep,
-                       CubeMap& remainder, ResampleInfo* info) {
-  const int w = src.width, h = src.height;
-  const int refine = resampleRefinement(w, n), rd = resampleDimRefinement(w, n), q = refine / rd;
-  const int gw = w * refine, gh = h * refine;
-  // Bright texels, read at the fine refinement.
+namespace {
+
+// The source texels read at the fine refinement (1), those brighter than kFineOverMean x the mean luminance.
+std::vector<cl_uchar> fineTexels(const EquirectImage& src, size_t& count) {
   std::vector<cl_uchar> fine(src.texels(), 0);
-  size_t fineCount = 0;
-  {
-    const double threshold = kFineOverMean * meanLuminance(src);
-    for (size_t t = 0; t < src.texels(); ++t)
-      if (luminance(src.rgb[3 * t], src.rgb[3 * t + 1], src.rgb[3 * t + 2]) > threshold) {
-        fine[t] = 1;
-        ++fineCount;
-      }
-  }
-  // Cell edge tables: phi_i = 2 pi i / gw - pi (i = 0..gw), theta_j = pi j / gh (j = 0..gh).
-  std::vector<float> colCos(gw + 1), colSin(gw + 1), rowZ(gh + 1), rowS(gh + 1), rowOmega(gh);
+  count = 0;
+  const double threshold = kFineOverMean * meanLuminance(src);
+  for (size_t t = 0; t < src.texels(); ++t)
+    if (luminance(src.rgb[3 * t], src.rgb[3 * t + 1], src.rgb[3 * t + 2]) > threshold) {
+      fine[t] = 1;
+      ++count;
+    }
+  return fine;
+}
+
+// The kernel's cell tables for a source of w x h texels read as refine^2 cells (bright) or rd^2 cells (the rest).
+struct CellTables {
+  std::vector<float> colCos, colSin, rowZ, rowS;  // cell edges: phi_i = 2 pi i / gw - pi, theta_j = pi j / gh
+  std::vector<float> rowOmega, rowOmegaDim;       // cell solid angle of each row at refine and at rd
+};
+
+CellTables cellTables(int w, int h, int refine, int rd) {
+  const int gw = w * refine, gh = h * refine;
+  CellTables c;
+  c.colCos.resize(gw + 1), c.colSin.resize(gw + 1), c.rowZ.resize(gh + 1), c.rowS.resize(gh + 1);
+  c.rowOmega.resize(gh), c.rowOmegaDim.resize(size_t(h) * rd);
   for (int i = 0; i <= gw; ++i) {
     const double phi = 2.0 * kPi * i / gw - kPi;
-    colCos[i] = float(std::cos(phi));
-    colSin[i] = float(std::sin(phi));
+    c.colCos[i] = float(std::cos(phi));
+    c.colSin[i] = float(std::sin(phi));
   }
   for (int j = 0; j <= gh; ++j) {
-    rowZ[j] = float(std::cos(kPi * j / gh));
-    rowS[j] = float(std::sin(kPi * j / gh));
+    c.rowZ[j] = float(std::cos(kPi * j / gh));
+    c.rowS[j] = float(std::sin(kPi * j / gh));
   }
   // Cell solid angle of row j: (2 pi / gw) (cos theta_j - cos theta_j+1), as 2 sin(mid) sin(half-width) so the
   // difference does not cancel.
@@ -67,24 +75,31 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std
     const double t0 = kPi * j / rows, t1 = kPi * (j + 1) / rows;
     return float((2.0 * kPi / cols) * 2.0 * std::sin(0.5 * (t0 + t1)) * std::sin(0.5 * (t1 - t0)));
   };
-  for (int j = 0; j < gh; ++j) rowOmega[j] = cellOmega(j, gw, gh);
-  std::vector<float> rowOmegaDim(size_t(h) * rd);
-  for (int j = 0; j < h * rd; ++j) rowOmegaDim[j] = cellOmega(j, w * rd, h * rd);
-  rowZ[0] = 1.0f;
-  rowS[0] = 0.0f;
-  rowZ[gh] = -1.0f;
-  rowS[gh] = 0.0f;
-  const double yaw = src.yaw_deg * kPi / 180.0;
+  for (int j = 0; j < gh; ++j) c.rowOmega[j] = cellOmega(j, gw, gh);
+  for (int j = 0; j < h * rd; ++j) c.rowOmegaDim[j] = cellOmega(j, w * rd, h * rd);
+  c.rowZ[0] = 1.0f;
+  c.rowS[0] = 0.0f;
+  c.rowZ[gh] = -1.0f;
+  c.rowS[gh] = 0.0f;
+  return c;
+}
 
-  std::vector<cl_float4> out(size_t(6) * n * n), outRem(out.size());
-  const Stopwatch kernelTime;
+// resample_footprint over the six n x n faces: per texel the value and its measured solid angle (out), and the
+// remainder's value (outRem).
+void runFootprint(ClRuntime& cl, const EquirectImage& src, const std::vector<float>& keep,
+                  const std::vector<cl_uchar>& fine, const CellTables& c, int rd, int q, int n,
+                  std::vector<cl_float4>& out, std::vector<cl_float4>& outRem) {
+  const int w = src.width, h = src.height;
+  const double yaw = src.yaw_deg * kPi / 180.0;
+  out.resize(size_t(6) * n * n);
+  outRem.resize(out.size());
   clCall([&] {
     auto input = [&](const auto& v) { return cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v); };
     // The source and its keep fractions are the large buffers: used in place (a CPU device keeps no copy).
     auto inPlace = [&](const auto& v) { return cl.buffer(CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, v); };
     cl::Buffer srcBuf = inPlace(src.rgb), keepBuf = inPlace(keep);
-    cl::Buffer cc = input(colCos), cs = input(colSin), rz = input(rowZ), rs = input(rowS),
-               ro = input(rowOmega), rod = input(rowOmegaDim), fineBuf = inPlace(fine);
+    cl::Buffer cc = input(c.colCos), cs = input(c.colSin), rz = input(c.rowZ), rs = input(c.rowS),
+               ro = input(c.rowOmega), rod = input(c.rowOmegaDim), fineBuf = inPlace(fine);
     cl::Buffer dstBuf = cl.buffer(CL_MEM_WRITE_ONLY, out.size() * sizeof(cl_float4));
     cl::Buffer remBuf = cl.buffer(CL_MEM_WRITE_ONLY, out.size() * sizeof(cl_float4));
     cl::Kernel k(cl.program("resample.cl"), "resample_footprint");
@@ -102,7 +117,12 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std
     cl.queue().enqueueReadBuffer(remBuf, CL_TRUE, 0, out.size() * sizeof(cl_float4), outRem.data());
     return 0;
   });
-  CubeMap cube(n);
+}
+
+// The kernel's output as the cube and the remainder; returns max |measured texel solid angle / exact - 1|.
+double unpackFootprint(const std::vector<cl_float4>& out, const std::vector<cl_float4>& outRem, int n, CubeMap& cube,
+                       CubeMap& remainder) {
+  cube = CubeMap(n);
   remainder = CubeMap(n);
   // Every face has the same texel solid angles: one table of n * n serves all six.
   std::vector<double> omega(size_t(n) * n);
@@ -116,6 +136,23 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std
     }
     worstArea = std::max(worstArea, std::fabs(out[t].s[3] / omega[t % omega.size()] - 1.0));
   }
+  return worstArea;
+}
+
+}  // namespace
+
+CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std::vector<float>& keep,
+                       CubeMap& remainder, ResampleInfo* info) {
+  const int w = src.width, h = src.height;
+  const int refine = resampleRefinement(w, n), rd = resampleDimRefinement(w, n), q = refine / rd;
+  size_t fineCount = 0;
+  const std::vector<cl_uchar> fine = fineTexels(src, fineCount);
+  const CellTables cells = cellTables(w, h, refine, rd);
+  std::vector<cl_float4> out, outRem;
+  const Stopwatch kernelTime;
+  runFootprint(cl, src, keep, fine, cells, rd, q, n, out, outRem);
+  CubeMap cube;
+  const double worstArea = unpackFootprint(out, outRem, n, cube, remainder);
   if (info) {
     info->refine = refine;
     info->refine_dim = rd;
