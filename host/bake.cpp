@@ -1,7 +1,6 @@
 #include "bake.h"
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -17,6 +16,7 @@
 #include "preview_product.h"
 #include "sha256.h"
 #include "specular_product.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -131,7 +131,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
                   const BakeRunOptions& run) {
   JobResult res;
   res.name = job.name;
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch sw;
   auto stage = [&](const std::string& s) {
     if (progress) progress(job.name, s);
   };
@@ -144,7 +144,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
     m = manifestHeader(cl, file, job, env);
     removeManifest(dir / "manifest.json");
     bakeProducts(ProductContext{cl, job, env, dir, stage}, run, m);
-    m.timings_ms["total"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    m.timings_ms["total"] = sw.ms();
     stage("manifest");
     fs::create_directories(dir);
     writeTextAtomically((dir / "manifest.json").string(), manifestJson(m).dump(2) + "\n");
@@ -154,7 +154,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
     res.error = e.what();
   }
   res.warnings = m.warnings;
-  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  res.seconds = sw.seconds();
   return res;
 }
 

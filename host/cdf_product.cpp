@@ -4,6 +4,7 @@
 
 #include "cdf.h"
 #include "opencl_runtime.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -88,7 +89,7 @@ ProductResult bakeCdfProduct(const ProductContext& cx) {
   ProductResult out;
   const CdfSettings& cs = cx.job.cdf_settings;
   const EquirectImage& img = cx.env.image;
-  auto t = std::chrono::steady_clock::now();
+  Stopwatch sw;
   cx.say("cdf");
   const int width = cs.width > 0 ? cs.width : cdfDefaultWidth(img.width);
   const EquirectImage grid = cdfGrid(img, width);
@@ -96,7 +97,7 @@ ProductResult bakeCdfProduct(const ProductContext& cx) {
     std::lock_guard lock(cx.cl.deviceMutex());
     return buildCdfTables(cx.cl, grid, cs);
   }();
-  out.timings_ms.push_back({"cdf", lapMs(t)});
+  out.timings_ms.push_back({"cdf", sw.lapMs()});
   if (tables.uniform)
     out.warnings.push_back(std::string("the environment has no ") +
                            (cs.mis_compensation ? "weight left after MIS compensation" : "light") +
@@ -104,7 +105,7 @@ ProductResult bakeCdfProduct(const ProductContext& cx) {
   std::string header;
   out.addFiles(writeCdfFiles(cx.dir, tables, cs.alias, header));
   out.section = sectionJson(tables, cs.alias, width == img.width && img.yaw_deg == 0, header);
-  out.timings_ms.push_back({"cdf_write", lapMs(t)});
+  out.timings_ms.push_back({"cdf_write", sw.lapMs()});
   return out;
 }
 

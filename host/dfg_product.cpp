@@ -1,10 +1,10 @@
 #include "dfg_product.h"
 
-#include <chrono>
 #include <map>
 #include <mutex>
 
 #include "opencl_runtime.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -48,12 +48,12 @@ json sectionJson(const DfgLut& lut) {
 
 DfgProduct bakeDfgProduct(const ProductContext& cx) {
   DfgProduct out;
-  auto t = std::chrono::steady_clock::now();
+  Stopwatch sw;
   cx.say("dfg");
   out.lut = cachedLut(cx.cl, cx.job.dfg_settings.size, cx.job.dfg_settings.multiscatter);
   const DfgLut& lut = out.lut;
   requireFinite(lut.rg, "the DFG LUT");
-  out.result.timings_ms.push_back({"dfg", lapMs(t)});
+  out.result.timings_ms.push_back({"dfg", sw.lapMs()});
   std::filesystem::create_directories(cx.dir / "dfg");
   writeDfgExr((cx.dir / "dfg/dfg.exr").string(), lut);
   writeDfgPng16((cx.dir / "dfg/dfg.png").string(), lut);
@@ -64,7 +64,7 @@ DfgProduct bakeDfgProduct(const ProductContext& cx) {
         {"pixel", "uint16"}, {"channels", "RGB (B = 0)"},
         {"encoding", "linear, value = round(clamp(v, 0, 1) * 65535)"}}}));
   out.result.section = sectionJson(lut);
-  out.result.timings_ms.push_back({"dfg_write", lapMs(t)});
+  out.result.timings_ms.push_back({"dfg_write", sw.lapMs()});
   return out;
 }
 

@@ -1,24 +1,17 @@
 #include "environment.h"
 
 #include <algorithm>
-#include <chrono>
 #include <mutex>
 #include <stdexcept>
 
 #include "opencl_runtime.h"
 #include "procedural.h"
 #include "specular.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point& t) {
-  const auto now = std::chrono::steady_clock::now();
-  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
-  t = now;
-  return ms;
-}
 
 void readInput(ClRuntime* cl, const InputSpec& input, Environment& env) {
   if (input.is_procedural) {
@@ -56,14 +49,14 @@ void chooseCubeSize(int requested, Environment& env) {
 
 Environment resolveEnvironment(ClRuntime* cl, const InputSpec& input, double rotationDeg, int requestedCubeSize) {
   Environment env;
-  auto t = std::chrono::steady_clock::now();
+  Stopwatch sw;
   readInput(cl, input, env);
-  env.read_ms = msSince(t);
+  env.read_ms = sw.lapMs();
   env.file_yaw_deg = env.image.yaw_deg;
   env.image.yaw_deg += rotationDeg;
   env.stats = computeStats(env.image);
   if (env.stats.max_luminance == 0) env.warnings.push_back("the environment is black: every output is 0");
-  env.stats_ms = msSince(t);
+  env.stats_ms = sw.lapMs();
   if (env.cube.size > 0 && env.image.yaw_deg != 0) {
     env.cube = CubeMap();
     env.warnings.push_back("rotation_deg turns a cube input, so it is read through an equirect 4 x its face size "

@@ -1,19 +1,17 @@
 #include "irradiance.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 
+#include "luminance_error.h"
 #include "specular.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
 namespace {
 constexpr int kQuadratureFace = 32;
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 }  // namespace
 
 std::array<double, 3> hannWindow(double w) {
@@ -24,8 +22,7 @@ std::array<double, 3> hannWindow(double w) {
 
 ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3>& window) {
   const int n = cube.size;
-  ShError r;
-  double sq = 0, mean = 0, mostNeg = 0;
+  double mostNeg = 0;
   std::vector<double> ysh(size_t(6) * n * n), ycube(ysh.size());
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
@@ -36,17 +33,13 @@ ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3
         const float* c = cube.at(f, i, j);
         ysh[t] = luminance(v[0], v[1], v[2]);
         ycube[t] = luminance(c[0], c[1], c[2]);
-        mean += ycube[t];
       }
-  mean /= ysh.size();
-  for (size_t t = 0; t < ysh.size(); ++t) {
-    sq += (ysh[t] - ycube[t]) * (ysh[t] - ycube[t]);
-    const double d = std::max(ycube[t], 0.01 * mean);
-    if (d > 0) r.max_rel_error = std::max(r.max_rel_error, std::fabs(ysh[t] - ycube[t]) / d);
-  }
-  r.rel_rmse = mean > 0 ? std::sqrt(sq / ysh.size()) / mean : 0;
+  const LuminanceError le = luminanceError(ysh, ycube);
+  ShError r;
+  r.rel_rmse = le.rel_rmse;
+  r.max_rel_error = le.max_rel_error;
   r.most_negative = mostNeg;
-  r.mean = mean;
+  r.mean = le.mean_truth;
   return r;
 }
 
@@ -59,7 +52,7 @@ bool irradianceCanShare(const SpecularSource& src) {
 IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const IrradianceSettings& s,
                                 const CubeMap* native, const SpecularSource* shared) {
   IrradianceResult res;
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch sw;
   const int np = kQuadratureFace;
   std::optional<SpecularSource> own;
   if (!shared || !irradianceCanShare(*shared))
@@ -77,9 +70,8 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
   res.plan = p;
   res.bright_texels = src.bright_count;
   res.cube = bakeSpecularLevel(cl, src, p);
-  res.cube_ms = msSince(t0);
+  res.cube_ms = sw.lapMs();
 
-  t0 = std::chrono::steady_clock::now();
   res.radiance = native ? projectSh9(*native) : projectSh9(cl, img);
   res.irradiance = irradianceCoefficients(res.radiance);
   res.sh_error = compareSh9(res.irradiance, res.cube);
@@ -99,7 +91,7 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
     res.window = hannWindow(res.window_cutoff);
     res.sh_error_windowed = compareSh9(res.irradiance, res.cube, res.window);
   }
-  res.sh_ms = msSince(t0);
+  res.sh_ms = sw.lapMs();
   return res;
 }
 

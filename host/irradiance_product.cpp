@@ -1,12 +1,12 @@
 #include "irradiance_product.h"
 
-#include <chrono>
 #include <cstdio>
 #include <mutex>
 
 #include "atomic_file.h"
 #include "cube_writer.h"
 #include "opencl_runtime.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -105,7 +105,7 @@ std::string sh9Text(const std::string& source, const IrradianceResult& ir) {
 IrradianceProduct bakeIrradianceProduct(const ProductContext& cx, const SpecularSource* shared) {
   IrradianceProduct out;
   const IrradianceSettings& is = cx.job.irradiance_settings;
-  auto t = std::chrono::steady_clock::now();
+  Stopwatch sw;
   cx.say("irradiance");
   {
     std::lock_guard lock(cx.cl.deviceMutex());
@@ -113,7 +113,7 @@ IrradianceProduct bakeIrradianceProduct(const ProductContext& cx, const Specular
   }
   const IrradianceResult& ir = out.baked;
   requireFinite(ir.cube.rgb, "the irradiance cube");
-  out.result.timings_ms.push_back({"irradiance", lapMs(t)});
+  out.result.timings_ms.push_back({"irradiance", sw.lapMs()});
   std::filesystem::create_directories(cx.dir / "irradiance");
   json files = json::array();
   writeCubeProduct(cx.dir, "irradiance/", ir.cube, cx.job.formats, {{"product", "irradiance"}}, files,
@@ -125,7 +125,7 @@ IrradianceProduct bakeIrradianceProduct(const ProductContext& cx, const Specular
   out.result.addFiles(files);
   out.result.section = sectionJson(is, ir);
   warnShError(is, ir, out.result.warnings);
-  out.result.timings_ms.push_back({"irradiance_write", lapMs(t)});
+  out.result.timings_ms.push_back({"irradiance_write", sw.lapMs()});
   return out;
 }
 

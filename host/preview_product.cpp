@@ -1,13 +1,14 @@
 #include "preview_product.h"
 
 #include "preview.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
 ProductResult bakePreviewProduct(const ProductContext& cx, const SpecularChain* chain, const CubeMap* irradiance,
                                  const DfgLut* dfg) {
   ProductResult out;
-  auto t = std::chrono::steady_clock::now();
+  Stopwatch sw;
   cx.say("preview");
   PreviewInput pin;
   if (chain)
@@ -37,7 +38,7 @@ ProductResult bakePreviewProduct(const ProductContext& cx, const SpecularChain* 
                   "(f0 0.04, albedo 0.8); host/preview.h"},
        {"brdf", pin.dfg ? "the baked DFG LUT" : "Karis' EnvBRDFApprox (the job bakes no DFG LUT)"},
        {"thumbnails", lay.levels.size() + (pin.irradiance ? 1 : 0)}}));
-  out.timings_ms.push_back({"preview", lapMs(t)});
+  out.timings_ms.push_back({"preview", sw.lapMs()});
   return out;
 }
 

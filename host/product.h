@@ -1,7 +1,6 @@
 // What each product of a bake returns: the files it wrote, its section of the manifest, its warnings and its
 // timings. host/bake.cpp runs the products in order and gathers these into the manifest (host/manifest.h).
 #pragma once
-#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -41,9 +40,6 @@ struct ProductResult {
     for (const auto& e : entries) files.push_back(manifestFile(e));
   }
 };
-
-// Milliseconds since t, and t moved to now (a lap of a stopwatch).
-double lapMs(std::chrono::steady_clock::time_point& t);
 
 // Throws naming the product when a baked value is NaN or infinite (an internal error: the inputs are sanitised).
 void requireFinite(const std::vector<float>& values, const std::string& what);

@@ -1,10 +1,10 @@
 #include "specular_product.h"
 
-#include <chrono>
 #include <mutex>
 
 #include "cube_writer.h"
 #include "opencl_runtime.h"
+#include "stopwatch.h"
 
 namespace envbake {
 
@@ -73,7 +73,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
   SpecularProduct out;
   const SpecularSettings& s = cx.job.specular_settings;
   const int n0 = cx.env.cube_size;
-  auto t = std::chrono::steady_clock::now();
+  Stopwatch sw;
   cx.say("specular");
   {
     std::lock_guard lock(cx.cl.deviceMutex());
@@ -81,7 +81,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
                                        cx.env.inputCube());
     out.chain = bakeSpecularChain(cx.cl, out.source, s);
   }
-  out.result.timings_ms.push_back({"specular", lapMs(t)});
+  out.result.timings_ms.push_back({"specular", sw.lapMs()});
   cx.say("write");
   std::filesystem::create_directories(cx.dir / "specular");
   json files = json::array(), levels = json::array();
@@ -93,7 +93,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
                      files, out.result.warnings);
     levels.push_back(levelJson(lv, cx.env.stats, out.chain));
   }
-  out.result.timings_ms.push_back({"write", lapMs(t)});
+  out.result.timings_ms.push_back({"write", sw.lapMs()});
   out.result.addFiles(files);
   out.result.section = sectionJson(cx, out.chain, levels);
   return out;
