@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   SpecularSettings s;
   s.levels = levels;
   const int count = levels > 0 ? levels : specularLevelCount(n0, s.min_face_size);
-  SpecularSource src = prepareSpecularSource(cl, img, n0, threshold, maxBrightTexels(n0));
+  SpecularSource src = prepareSpecularSource(cl, img, n0, threshold, maxBrightTexels());
   std::printf("map %s %dx%d cube %d levels %d threshold %.0f x mean: %zu bright texels, %.1f%% of the energy, "
               "remainder max/mean %.1f cv %.3f\n",
               argv[1], img.width, img.height, n0, count, threshold, src.bright.texels, 100 * src.bright.energy_fraction,

@@ -88,7 +88,7 @@ ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<cons
     const SpecularSettings& s = job->specular_settings;
     const int count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
     const SpecularSource src =
-        prepareSpecularSource(cl, img, n0, brightThresholdOverMean(s), maxBrightTexels(n0), cube);
+        prepareSpecularSource(cl, img, n0, brightThresholdOverMean(), maxBrightTexels(), cube);
     const std::vector<LevelPlan> plans = planSpecularLevels(n0, count, src.pyramid_sizes.front(), src.bright, s);
     const reference::SourceTexels ref = cube ? reference::sourceTexels(*cube) : reference::sourceTexels(img);
     for (int k = 1; k < count; ++k) {

@@ -54,9 +54,7 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
   IrradianceResult res;
   auto t0 = std::chrono::steady_clock::now();
   const int np = kQuadratureFace;
-  SpecularSettings ss;
-  const SpecularSource src =
-      prepareSpecularSource(cl, img, np, brightThresholdOverMean(ss), maxBrightTexels(np), native);
+  const SpecularSource src = prepareSpecularSource(cl, img, np, brightThresholdOverMean(), maxBrightTexels(), native);
   LevelPlan p;
   p.level = 0;
   p.face_size = s.cube_size;

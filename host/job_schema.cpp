@@ -400,8 +400,9 @@ ParsedJobFile parseJobText(const std::string& text, const std::string& path) {
     }
     const YAML::Node in = jn["input"];
     auto readPath = [&](const YAML::Node& n, const std::string& key) {
-      if (!r.string(n, key, job.input.path_written)) return;
-      job.input.path = (base / job.input.path_written).lexically_normal().string();
+      std::string written;
+      if (!r.string(n, key, written)) return;
+      job.input.path = (base / written).lexically_normal().string();
       std::error_code ec;
       if (hasWildcard(job.input.path)) {
         // A glob: one job per matching file (expanded below).
@@ -491,7 +492,6 @@ ParsedJobFile parseJobText(const std::string& text, const std::string& path) {
         Job g = job;
         g.generated = true;
         g.input.path = m.string();
-        g.input.path_written = m.filename().string();
         std::string stem = m.stem().string();
         for (char& c : stem)
           if (!std::isalnum((unsigned char)c) && c != '_' && c != '.' && c != '-') c = '_';

@@ -41,8 +41,7 @@ struct OutputFormat {
 
 struct InputSpec {
   bool is_procedural = false;
-  std::string path;          // resolved against the job file's folder; may hold a {face} pattern
-  std::string path_written;  // as written in the job file
+  std::string path;             // resolved against the job file's folder; may hold a {face} pattern
   std::string layout = "auto";  // auto | equirect | cross | strip | faces
   double scale = 1.0;           // input_scale: multiplies every texel (LDR inputs after sRGB decoding)
   ProceduralSpec procedural;

@@ -196,7 +196,7 @@ SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int n0,
                                 const CubeMap* native) {
   SpecularChain chain;
   const int count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
-  SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(s), maxBrightTexels(n0), native);
+  SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(), maxBrightTexels(), native);
   chain.level0_method = src.level0_method;
   chain.bright = src.bright;
   chain.resample = src.resample;

@@ -41,9 +41,9 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 
 }  // namespace
 
-double brightThresholdOverMean(const SpecularSettings& s) { return s.bright_threshold > 0 ? s.bright_threshold : 16.0; }
+double brightThresholdOverMean() { return 16.0; }
 
-size_t maxBrightTexels(int) { return 4096; }
+size_t maxBrightTexels() { return 4096; }
 
 std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const BrightSplitSummary& bright,
                                           const SpecularSettings& s) {
@@ -61,7 +61,6 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
       out.push_back(p);
       continue;
     }
-    p.lod_bias = s.lod_bias;
     // FIS: the fewest power-of-two draws meeting the target (or the forced count).
     int draws = kMinFisSamples;
     if (s.samples > 0) draws = s.samples;

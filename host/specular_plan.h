@@ -16,8 +16,6 @@ struct SpecularSettings {
   double error_target = 0.01;   // relative RMSE the rule aims at
   int samples = 0;              // > 0 forces the FIS draw count of every level
   std::string method = "auto";  // auto | fis | quadrature
-  double bright_threshold = 0;  // > 0 forces T / mean of the bright split
-  double lod_bias = 0.0;        // FIS source lod bias (0 measured best: bench/specular_sweep.cpp)
 };
 
 struct BrightSplitSummary {
@@ -31,14 +29,14 @@ struct LevelPlan {
   std::string method;      // footprint | fis | quadrature
   int samples = 0;         // fis: draws per texel (before dropping those below the horizon)
   int quadrature_face_size = 0;  // quadrature: the pyramid level's face size
-  double lod_bias = 0;
+  double lod_bias = 0;     // FIS source lod bias (0 measured best: bench/specular_sweep.cpp)
   double estimated_error = 0;  // relative RMSE the rule expects
   std::string why;             // the rule's inputs, in words
 };
 
 // The bright-texel threshold (times the map's mean luminance) and the cap on their count.
-double brightThresholdOverMean(const SpecularSettings& s);
-size_t maxBrightTexels(int cubeSize);
+double brightThresholdOverMean();
+size_t maxBrightTexels();
 
 // The face size of the remainder's pyramid base: the level-0 face size, but not below 32. The fits above were made
 // with bases of 128 and 256; a base of the level-0 faces alone at tiny cubes is too coarse to integrate a lobe from
