@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     for (double bias : biases)
       for (int samples : fisCounts) {
         LevelPlan p = base;
-        p.method = "fis";
+        p.method = LevelMethod::Fis;
         p.samples = samples;
         p.lod_bias = bias;
         char label[32];
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
       if (double(np) * np * n * n * 36 > 4e9 || np < 2) continue;
       if (quick && (base.alpha * np < 1.5 || base.alpha * np > 6)) continue;
       LevelPlan p = base;
-      p.method = "quadrature";
+      p.method = LevelMethod::Quadrature;
       p.quadrature_face_size = np;
       measure(p, "quad", np);
     }

@@ -61,8 +61,8 @@ double shortest(float v) {
 json rgbJson(const Rgb& c) { return json::array({shortest(c[0]), shortest(c[1]), shortest(c[2])}); }
 
 json proceduralJson(const ProceduralSpec& p) {
-  json j{{"procedural", p.kind}, {"width", p.width}};
-  if (p.kind == "sky") {
+  json j{{"procedural", name(p.kind)}, {"width", p.width}};
+  if (p.kind == ProceduralKind::Sky) {
     j["zenith"] = rgbJson(p.zenith);
     j["horizon"] = rgbJson(p.horizon);
     j["ground"] = rgbJson(p.ground);
@@ -70,7 +70,7 @@ json proceduralJson(const ProceduralSpec& p) {
     j["sun_elevation_deg"] = p.sun_elevation_deg;
     j["sun_azimuth_deg"] = p.sun_azimuth_deg;
     j["sun_diameter_deg"] = p.sun_diameter_deg;
-  } else if (p.kind == "constant") {
+  } else if (p.kind == ProceduralKind::Constant) {
     j["value"] = rgbJson(p.value);
   } else {
     j["value"] = rgbJson(p.value);
@@ -84,8 +84,8 @@ json proceduralJson(const ProceduralSpec& p) {
 json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain& chain) {
   const LevelPlan& p = lv.plan;
   json j{{"level", p.level}, {"face_size", p.face_size}, {"roughness", p.roughness}, {"alpha", p.alpha},
-         {"method", p.method}};
-  if (p.method == "footprint") {
+         {"method", name(p.method)}};
+  if (p.method == LevelMethod::Footprint) {
     const double e = cubeEnergy(lv.cube);
     j["method_detail"] = chain.level0_method;
     j["samples"] = nullptr;
@@ -93,7 +93,7 @@ json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain&
     j["error"] = {{"energy_relative_error", st.energy > 0 ? e / st.energy - 1.0 : 0.0},
                   {"note", "against the brute-force box filter: measured by tests/resample_test.cpp"}};
   } else {
-    if (p.method == "fis") {
+    if (p.method == LevelMethod::Fis) {
       j["method_detail"] = "filtered importance sampling of the remainder's pyramid + exact bright texels";
       j["samples"] = p.samples;
       j["lod_bias"] = p.lod_bias;
@@ -114,20 +114,20 @@ namespace {
 json settingsJson(const Job& job) {
   json f = json::array();
   for (const OutputFormat& o : job.formats)
-    f.push_back({{"format", o.format}, {"pixel", o.exr.pixel}, {"compression", o.exr.compression},
-                 {"layout", o.layout}, {"encoding", o.encoding}, {"preset", o.preset}, {"range", o.range},
-                 {"gamma", o.gamma}, {"range_cap", o.range_cap}});
+    f.push_back({{"format", name(o.format)}, {"pixel", name(o.exr.pixel)}, {"compression", name(o.exr.compression)},
+                 {"layout", name(o.layout)}, {"encoding", name(o.encoding)}, {"preset", name(o.preset)},
+                 {"range", o.range}, {"gamma", o.gamma}, {"range_cap", o.range_cap}});
   const SpecularSettings& sp = job.specular_settings;
   const IrradianceSettings& ir = job.irradiance_settings;
   return {{"input", job.input.is_procedural ? proceduralJson(job.input.procedural)
-                                            : json{{"layout", job.input.layout}, {"scale", job.input.scale}}},
+                                            : json{{"layout", name(job.input.layout)}, {"scale", job.input.scale}}},
           {"rotation_deg", job.rotation_deg},
           {"cube_size", job.cube_size},
           {"specular", job.specular ? json{{"levels", sp.levels}, {"min_face_size", sp.min_face_size},
                                            {"error_target", sp.error_target}, {"samples", sp.samples},
-                                           {"method", sp.method}}
+                                           {"method", name(sp.method)}}
                                     : json(false)},
-          {"irradiance", job.irradiance ? json{{"cube_size", ir.cube_size}, {"sh_window", ir.sh_window},
+          {"irradiance", job.irradiance ? json{{"cube_size", ir.cube_size}, {"sh_window", name(ir.sh_window)},
                                                {"cutoff", ir.sh_window_cutoff}, {"sh_max_error", ir.sh_max_error}}
                                         : json(false)},
           {"dfg", job.dfg ? json{{"size", job.dfg_settings.size}, {"multiscatter", job.dfg_settings.multiscatter}}
@@ -254,7 +254,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
       input["sha256"] = inputContentHash(job);
       if (job.input.path.find("{face}") != std::string::npos) input["sha256_of"] = "the six face files' sha256s, +X..-Z";
       input["format"] = m.file_format;
-      input["layout"] = m.layout;
+      input["layout"] = name(m.layout);
       if (m.cube_face_size > 0) {
         input["cube_face_size"] = m.cube_face_size;
         input["cube_layout"] = m.cube_layout;
@@ -262,7 +262,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
                                 " (4 x the face size), which every product reads";
       }
       if (job.input.scale != 1.0) input["scale"] = job.input.scale;
-      if (!m.envmap.empty()) input["envmap"] = m.envmap;
+      if (m.envmap != ExrEnvmap::None) input["envmap"] = name(m.envmap);
       timings["load"] = sw.lapMs();
     }
     const double fileYaw = img.yaw_deg;
@@ -400,14 +400,14 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
         files.push_back({{"path", "irradiance/sh9.txt"}, {"product", "irradiance"}, {"format", "text"},
                          {"encoding", "SH9 radiance and irradiance coefficients, one basis function a line"}});
       }
-      json window{{"mode", is.sh_window}};
+      json window{{"mode", name(is.sh_window)}};
       if (ir.window_cutoff > 0) {
         window["cutoff"] = ir.window_cutoff;
         window["band_factors"] = {ir.window[0], ir.window[1], ir.window[2]};
         window["error"] = errJson(ir.sh_error_windowed);
         window["definition"] = "Hann: band l scaled by (1 + cos(pi l / cutoff)) / 2, 0 for l >= cutoff; the "
                                "coefficients above are unwindowed";
-      } else if (is.sh_window == "auto") {
+      } else if (is.sh_window == ShWindow::Auto) {
         window["note"] = "not needed: the unwindowed reconstruction is nowhere negative";
       }
       products["irradiance"] = {
@@ -495,9 +495,11 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
     std::vector<GltfSpecularLevel> levels;
     int size0 = 0;
     if (irradianceE && job.specular) {
-      for (const char* format : {"exr", "png", "hdr"}) {
+      for (const ImageFormat format : {ImageFormat::Exr, ImageFormat::Png, ImageFormat::Hdr}) {
         for (const json& f : files) {
-          if (f["product"] != "specular" || f["format"] != format || f.value("layout", "") != "faces") continue;
+          if (f["product"] != "specular" || f["format"] != name(format) ||
+              f.value("layout", "") != name(OutputLayout::Faces))
+            continue;
           const int lv = f["level"].get<int>();
           if (lv == 0) size0 = f["width"].get<int>();
           if (int(levels.size()) <= lv) levels.resize(lv + 1);

@@ -126,7 +126,7 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
 
   std::vector<float> weights(size_t(W) * H), rowSums(H);
   t.conditional.resize(size_t(H) * (W + 1));
-  auto runKernels = [&](int mode) {
+  auto runKernels = [&](CdfWeighting mode) {
     clCall([&] {
       cl::Buffer rgb = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, grid.rgb);
       cl::Buffer sinBuf = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, rowSin);
@@ -141,7 +141,7 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
       kw.setArg(arg++, cl_int(H));
       kw.setArg(arg++, sinBuf);
       kw.setArg(arg++, cl_float(t.mean_luminance));
-      kw.setArg(arg++, cl_int(mode));  // 0 plain, 1 compensated, 2 uniform over the sphere
+      kw.setArg(arg++, cl_int(mode));
       kw.setArg(arg++, wBuf);
       cl.queue().enqueueNDRangeKernel(kw, cl::NullRange, cl::NDRange(size_t(W), size_t(H)));
       cl::Kernel kr(prog, "cdf_rows");
@@ -158,13 +158,13 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
     });
   };
   auto k0 = std::chrono::steady_clock::now();
-  runKernels(s.mis_compensation ? 1 : 0);
+  runKernels(s.mis_compensation ? CdfWeighting::Compensated : CdfWeighting::Plain);
   double total = 0;
   for (float r : rowSums) total += r;
   if (!(total > 0)) {
     // No weight anywhere (a black map, or compensation removed everything): uniform over the sphere.
     t.uniform = true;
-    runKernels(2);
+    runKernels(CdfWeighting::Uniform);
   }
   t.kernel_ms = msSince(k0);
 

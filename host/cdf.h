@@ -18,15 +18,14 @@
 #include <vector>
 
 #include "equirect_image.h"
+#include "job_settings.h"
 #include "opencl_runtime.h"
 
 namespace envbake {
 
-struct CdfSettings {
-  int width = 0;                  // 0: the source width capped at 2048
-  bool alias = false;
-  bool mis_compensation = false;
-};
+// The weight kernels/cdf.cl gives a texel (its cl_int mode): max(Y, 0); max(Y - mean, 0), pbrt-v4's
+// MIS-compensated distribution; or 1, the uniform distribution over the sphere (when nothing else has weight).
+enum class CdfWeighting { Plain = 0, Compensated = 1, Uniform = 2 };
 
 struct CdfTables {
   int width = 0, height = 0;

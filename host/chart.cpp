@@ -107,7 +107,7 @@ ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<cons
       if (has("fis"))
         for (int sm : opt.samples) {
           LevelPlan p = base;
-          p.method = "fis";
+          p.method = LevelMethod::Fis;
           p.samples = sm;
           add(p, "fis", sm);
         }
@@ -115,12 +115,13 @@ ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<cons
         for (int np : src.pyramid_sizes) {
           if (np < 4 || double(np) * np * n * n * 36 > 4e9) continue;
           LevelPlan p = base;
-          p.method = "quadrature";
+          p.method = LevelMethod::Quadrature;
           p.quadrature_face_size = np;
           add(p, "quadrature", 6 * np * np);
         }
-      if (has("auto")) add(base, "auto", base.method == "fis" ? base.samples : 6 * base.quadrature_face_size *
-                                                                                base.quadrature_face_size);
+      if (has("auto"))
+        add(base, "auto",
+            base.method == LevelMethod::Fis ? base.samples : 6 * base.quadrature_face_size * base.quadrature_face_size);
     }
     if (!cmgen.empty())
       chartCmgen(cmgen, *job, img, n0, fs::path(file.output_dir) / "chart_cmgen",

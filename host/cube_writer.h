@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cube_map.h"
-#include "job_schema.h"
+#include "job_settings.h"
 
 namespace envbake {
 

@@ -18,13 +18,13 @@ ExrWriteResult writeExrRgb(const std::string& path, int width, int height, const
     float& v = data[t];
     if (!std::isfinite(v))
       throw std::runtime_error(path + ": texel " + std::to_string(t / 3) + " is not finite (internal error)");
-    if (s.pixel == "half" && v > kHalfMax) {
+    if (s.pixel == ExrPixel::Half && v > kHalfMax) {
       v = kHalfMax;
       ++r.clamped_values;
     }
   }
-  OIIO::ImageSpec spec(width, height, 3, s.pixel == "float" ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
-  spec.attribute("compression", s.compression);
+  OIIO::ImageSpec spec(width, height, 3, s.pixel == ExrPixel::Float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
+  spec.attribute("compression", name(s.compression));
   spec.attribute("oiio:ColorSpace", "Linear");
   spec.attribute("Software", "envbake");
   spec.attribute("DateTime", "");  // no capture date: a re-bake is byte-identical

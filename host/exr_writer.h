@@ -3,16 +3,12 @@
 // Half output never holds Inf or NaN: values above the half maximum (65504) are clamped to it and counted.
 #pragma once
 #include <string>
-#include <vector>
+
+#include "job_settings.h"
 
 namespace envbake {
 
 constexpr float kHalfMax = 65504.0f;
-
-struct ExrSettings {
-  std::string pixel = "half";       // half | float
-  std::string compression = "zip";  // any OpenEXR compression name
-};
 
 struct ExrWriteResult {
   size_t clamped_values = 0;  // channel values clamped to 65504 (half only)

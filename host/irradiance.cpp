@@ -60,7 +60,7 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
   p.face_size = s.cube_size;
   p.roughness = 1.0;
   p.alpha = 1.0;
-  p.method = "quadrature";
+  p.method = LevelMethod::Quadrature;
   p.quadrature_face_size = np;
   p.why = "irradiance = GGX prefiltering at alpha 1 (the cosine lobe); quadrature over a 32^2-per-face level";
   res.plan = p;
@@ -73,9 +73,9 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
   res.irradiance = irradianceCoefficients(res.radiance);
   res.sh_error = compareSh9(res.irradiance, res.cube);
   res.sh_error_windowed = res.sh_error;
-  if (s.sh_window == "cutoff") {
+  if (s.sh_window == ShWindow::Cutoff) {
     res.window_cutoff = s.sh_window_cutoff;
-  } else if (s.sh_window == "auto" && res.sh_error.most_negative < 0) {
+  } else if (s.sh_window == ShWindow::Auto && res.sh_error.most_negative < 0) {
     // The largest cutoff whose reconstruction is nowhere negative; w = 1 leaves only the constant band.
     double lo = 1.0, hi = 1e4;
     for (int it = 0; it < 50; ++it) {

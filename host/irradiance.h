@@ -15,18 +15,12 @@
 
 #include "cube_map.h"
 #include "equirect_image.h"
+#include "job_settings.h"
 #include "opencl_runtime.h"
 #include "sh9.h"
 #include "specular_plan.h"
 
 namespace envbake {
-
-struct IrradianceSettings {
-  int cube_size = 32;
-  std::string sh_window = "none";  // none | auto | cutoff (then sh_window_cutoff)
-  double sh_window_cutoff = 0;
-  double sh_max_error = 0.03;      // relRMSE of SH9 against the cube above which the manifest warns
-};
 
 struct ShError {
   double rel_rmse = 0, max_rel_error = 0;  // luminance; worst texel relative to max(Y_cube, 1% of the mean)

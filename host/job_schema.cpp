@@ -12,6 +12,7 @@
 #include <fnmatch.h>
 
 #include <cctype>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -142,18 +143,23 @@ class Reader {
     return true;
   }
 
-  bool choice(const YAML::Node& n, const std::string& key, std::string& out, const std::vector<std::string>& allowed) {
+  // One of allowed, by its name (host/settings_enums.h); the message lists them in order.
+  template <NamedEnum E>
+  bool choice(const YAML::Node& n, const std::string& key, E& out, const std::vector<E>& allowed = allValues<E>()) {
     std::string v;
     if (!string(n, key, v)) return false;
-    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-      std::string msg = "'" + v + "' is not one of";
-      for (auto& a : allowed) msg += " " + a;
-      if (auto s = closestKey(v, allowed); !s.empty()) msg += " (did you mean '" + s + "'?)";
-      error(n, key, msg);
-      return false;
+    const std::optional<E> e = parseName<E>(v);
+    if (e && std::find(allowed.begin(), allowed.end(), *e) != allowed.end()) {
+      out = *e;
+      return true;
     }
-    out = v;
-    return true;
+    std::vector<std::string> names;
+    for (E a : allowed) names.push_back(name(a));
+    std::string msg = "'" + v + "' is not one of";
+    for (auto& a : names) msg += " " + a;
+    if (auto s = closestKey(v, names); !s.empty()) msg += " (did you mean '" + s + "'?)";
+    error(n, key, msg);
+    return false;
   }
 
   // A colour: one non-negative number (grey) or [r, g, b].
@@ -236,15 +242,17 @@ const std::vector<std::string> kSpecularKeys{"levels", "min_face_size", "error_t
 const std::vector<std::string> kDfgKeys{"size", "multiscatter"};
 const std::vector<std::string> kCdfKeys{"width", "alias", "mis_compensation"};
 const std::vector<std::string> kIrradianceKeys{"cube_size", "sh_window", "sh_max_error"};
-const std::vector<std::string> kCompressions{"none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"};
+const std::vector<PngPreset> kNamedOrCustomPresets{PngPreset::Karis,    PngPreset::Three,   PngPreset::Three16,
+                                                   PngPreset::PlayCanvas, PngPreset::Filament, PngPreset::Babylon,
+                                                   PngPreset::Custom};
 
 void readProcedural(Reader& r, const YAML::Node& n, const std::string& key, ProceduralSpec& p) {
-  if (!r.choice(n["procedural"], key + ".procedural", p.kind, {"sky", "constant", "point"})) return;
+  if (!r.choice(n["procedural"], key + ".procedural", p.kind)) return;
   std::vector<std::string> known{"procedural", "width"};
-  if (p.kind == "sky")
+  if (p.kind == ProceduralKind::Sky)
     known.insert(known.end(), {"zenith", "horizon", "ground", "sun_radiance", "sun_elevation_deg", "sun_azimuth_deg",
                                "sun_diameter_deg"});
-  else if (p.kind == "constant") known.push_back("value");
+  else if (p.kind == ProceduralKind::Constant) known.push_back("value");
   else known.insert(known.end(), {"value", "background", "elevation_deg", "azimuth_deg"});
   r.checkMap(n, key, known);
   if (n["width"]) {
@@ -270,6 +278,47 @@ void readProcedural(Reader& r, const YAML::Node& n, const std::string& key, Proc
   num("azimuth_deg", p.azimuth_deg, -360, 360);
 }
 
+// The PNG keys of one format: encoding, preset, range (a number or auto), gamma, range_cap.
+void readPngSettings(Reader& r, const YAML::Node& f, const std::string& k, OutputFormat& of) {
+  if (f["encoding"]) r.choice(f["encoding"], k + ".encoding", of.encoding);
+  if (f["preset"]) r.choice(f["preset"], k + ".preset", of.preset, kNamedOrCustomPresets);
+  if (const YAML::Node rg = f["range"]; rg) {
+    if (rg.IsScalar() && rg.Scalar() == "auto") of.range = -1;
+    else r.number(rg, k + ".range", of.range, 1.0, 65536.0);
+  }
+  if (f["gamma"]) r.number(f["gamma"], k + ".gamma", of.gamma, 0.1, 10.0);
+  if (f["range_cap"]) r.number(f["range_cap"], k + ".range_cap", of.range_cap, 1.0, 65536.0);
+  if (of.preset == PngPreset::Custom && !(f["range"] && f["gamma"]))
+    r.error(f, k + ".preset", "custom needs range (a number or auto) and gamma");
+}
+
+// One entry of formats; nothing when it has no valid format.
+std::optional<OutputFormat> readFormat(Reader& r, const YAML::Node& f, const std::string& k) {
+  if (!f.IsMap()) {
+    r.error(f, k, "expected a map such as {format: exr, pixel: half}");
+    return std::nullopt;
+  }
+  if (!f["format"]) {
+    r.error(f, k + ".format", "missing (exr, png or hdr)");
+    return std::nullopt;
+  }
+  OutputFormat of;
+  if (!r.choice(f["format"], k + ".format", of.format)) return std::nullopt;
+  const bool exr = of.format == ImageFormat::Exr, png = of.format == ImageFormat::Png;
+  std::vector<std::string> known{"format", "layout"};
+  if (exr) known.insert(known.end(), {"pixel", "compression"});
+  if (png) known.insert(known.end(), {"encoding", "preset", "range", "gamma", "range_cap"});
+  r.checkMap(f, k, known);
+  if (f["pixel"]) r.choice(f["pixel"], k + ".pixel", of.exr.pixel);
+  if (f["compression"]) r.choice(f["compression"], k + ".compression", of.exr.compression);
+  if (f["layout"]) {
+    if (exr) r.choice(f["layout"], k + ".layout", of.layout);
+    else r.choice(f["layout"], k + ".layout", of.layout, {OutputLayout::Faces, OutputLayout::Equirect});
+  }
+  if (png) readPngSettings(r, f, k, of);
+  return of;
+}
+
 void readFormats(Reader& r, const YAML::Node& n, const std::string& key, std::vector<OutputFormat>& out) {
   if (!n.IsSequence() || n.size() == 0) {
     r.error(n, key, "expected a non-empty list of formats such as [{format: exr, pixel: half}], got " +
@@ -279,49 +328,217 @@ void readFormats(Reader& r, const YAML::Node& n, const std::string& key, std::ve
   out.clear();
   for (size_t i = 0; i < n.size(); ++i) {
     const std::string k = key + "[" + std::to_string(i) + "]";
-    const YAML::Node f = n[i];
-    OutputFormat of;
-    if (!f.IsMap()) {
-      r.error(f, k, "expected a map such as {format: exr, pixel: half}");
-      continue;
-    }
-    if (!f["format"]) {
-      r.error(f, k + ".format", "missing (exr, png or hdr)");
-      continue;
-    }
-    std::string fmt;
-    if (!r.choice(f["format"], k + ".format", fmt, {"exr", "png", "hdr"})) continue;
-    of.format = fmt;
-    std::vector<std::string> known{"format", "layout"};
-    if (fmt == "exr") known.insert(known.end(), {"pixel", "compression"});
-    if (fmt == "png") known.insert(known.end(), {"encoding", "preset", "range", "gamma", "range_cap"});
-    r.checkMap(f, k, known);
-    if (f["pixel"]) r.choice(f["pixel"], k + ".pixel", of.exr.pixel, {"half", "float"});
-    if (f["compression"]) r.choice(f["compression"], k + ".compression", of.exr.compression, kCompressions);
-    if (f["layout"]) {
-      if (fmt == "exr") r.choice(f["layout"], k + ".layout", of.layout, {"faces", "strip", "equirect"});
-      else r.choice(f["layout"], k + ".layout", of.layout, {"faces", "equirect"});
-    }
-    if (fmt == "png") {
-      if (f["encoding"]) r.choice(f["encoding"], k + ".encoding", of.encoding, {"rgbm", "rgbd"});
-      if (f["preset"])
-        r.choice(f["preset"], k + ".preset", of.preset,
-                 {"karis", "three", "three16", "playcanvas", "filament", "babylon", "custom"});
-      if (const YAML::Node rg = f["range"]; rg) {
-        if (rg.IsScalar() && rg.Scalar() == "auto") of.range = -1;
-        else r.number(rg, k + ".range", of.range, 1.0, 65536.0);
-      }
-      if (f["gamma"]) r.number(f["gamma"], k + ".gamma", of.gamma, 0.1, 10.0);
-      if (f["range_cap"]) r.number(f["range_cap"], k + ".range_cap", of.range_cap, 1.0, 65536.0);
-      if (of.preset == "custom" && !(f["range"] && f["gamma"]))
-        r.error(f, k + ".preset", "custom needs range (a number or auto) and gamma");
-    }
+    const std::optional<OutputFormat> of = readFormat(r, n[i], k);
+    if (!of) continue;
     for (size_t j = 0; j < out.size(); ++j)
-      if (out[j].format == of.format && out[j].layout == of.layout)
-        r.error(f, k, "writes the same files as " + key + "[" + std::to_string(j) + "] (" + of.format + ", layout " +
-                          of.layout + "): one file name per format and layout, so keep one of them or give it "
-                          "another layout");
-    out.push_back(of);
+      if (out[j].format == of->format && out[j].layout == of->layout)
+        r.error(n[i], k, "writes the same files as " + key + "[" + std::to_string(j) + "] (" + name(of->format) +
+                             ", layout " + name(of->layout) + "): one file name per format and layout, so keep one "
+                             "of them or give it another layout");
+    out.push_back(*of);
+  }
+}
+
+// The job's name: required unless the input is a glob (which names its jobs), well formed, and unique.
+void readName(Reader& r, const YAML::Node& jn, const std::string& k, bool glob, std::set<std::string>& names,
+              Job& job) {
+  static const std::regex nameRe("[A-Za-z0-9_.-]+");
+  if (!jn["name"] && !glob) r.error(jn, k + ".name", "missing");
+  else if (jn["name"] && r.string(jn["name"], k + ".name", job.name)) {
+    if (!std::regex_match(job.name, nameRe) || job.name == "." || job.name == "..")
+      r.error(jn["name"], k + ".name", "'" + job.name + "' must match [A-Za-z0-9_.-]+ and not be . or ..");
+    else if (!glob && !names.insert(job.name).second)
+      r.error(jn["name"], k + ".name", "duplicate job name '" + job.name + "'");
+  }
+}
+
+// A map path, resolved against the job file's folder: a glob (expanded later), a {face} pattern, or one file.
+void readInputPath(Reader& r, const YAML::Node& n, const std::string& key, const fs::path& base, InputSpec& in) {
+  std::string written;
+  if (!r.string(n, key, written)) return;
+  in.path = (base / written).lexically_normal().string();
+  std::error_code ec;
+  if (hasWildcard(in.path)) {
+    // A glob: one job per matching file (expandGlob).
+  } else if (in.path.find("{face}") != std::string::npos) {
+    try {
+      facePaths(in.path);
+    } catch (const std::exception& e) {
+      r.error(n, key, e.what());
+    }
+  } else if (!fs::is_regular_file(in.path, ec)) {
+    r.error(n, key, "file not found: " + in.path);
+  }
+}
+
+// input: a path, {path, layout, scale}, or {procedural: ...}.
+void readInput(Reader& r, const YAML::Node& jn, const std::string& k, const fs::path& base, InputSpec& input) {
+  const YAML::Node in = jn["input"];
+  if (!in) r.error(jn, k + ".input", "missing: a map path, {path: ..., layout: ...} or {procedural: sky}");
+  else if (in.IsMap() && in["procedural"]) {
+    input.is_procedural = true;
+    readProcedural(r, in, k + ".input", input.procedural);
+  } else if (in.IsMap()) {
+    r.checkMap(in, k + ".input", {"path", "layout", "scale"});
+    if (!in["path"]) r.error(in, k + ".input.path", "missing (or give procedural: sky, constant or point)");
+    else readInputPath(r, in["path"], k + ".input.path", base, input);
+    if (in["layout"]) r.choice(in["layout"], k + ".input.layout", input.layout);
+    if (in["scale"]) r.number(in["scale"], k + ".input.scale", input.scale, 1e-12, 1e12);
+  } else {
+    readInputPath(r, in, k + ".input", base, input);
+  }
+}
+
+void readSpecular(Reader& r, const YAML::Node& sp, const std::string& k, SpecularSettings& ss) {
+  const std::string sk = k + ".specular.";
+  if (sp["levels"]) r.integer(sp["levels"], sk + "levels", ss.levels, 1, 13);
+  if (sp["min_face_size"] && r.integer(sp["min_face_size"], sk + "min_face_size", ss.min_face_size, 1, 4096) &&
+      (ss.min_face_size & (ss.min_face_size - 1)))
+    r.error(sp["min_face_size"], sk + "min_face_size", std::to_string(ss.min_face_size) + " is not a power of two");
+  if (sp["error_target"]) r.number(sp["error_target"], sk + "error_target", ss.error_target, 1e-4, 0.5);
+  if (sp["samples"]) r.integer(sp["samples"], sk + "samples", ss.samples, 1, 65536);
+  if (sp["method"]) r.choice(sp["method"], sk + "method", ss.method);
+}
+
+// sh_window: none, auto, or a Hann cutoff (a number).
+void readShWindow(Reader& r, const YAML::Node& w, const std::string& key, IrradianceSettings& is) {
+  double cutoff;
+  const std::optional<ShWindow> named = w.IsScalar() ? parseName<ShWindow>(w.Scalar()) : std::nullopt;
+  if (named == ShWindow::None || named == ShWindow::Auto) is.sh_window = *named;
+  else if (w.IsScalar() && YAML::convert<double>::decode(w, cutoff)) {
+    if (r.number(w, key, cutoff, 1.0, 1e4)) {
+      is.sh_window = ShWindow::Cutoff;
+      is.sh_window_cutoff = cutoff;
+    }
+  } else
+    r.error(w, key, "expected none, auto or a cutoff number (1 to 10000), got " + Reader::describe(w));
+}
+
+void readIrradiance(Reader& r, const YAML::Node& ir, const std::string& k, IrradianceSettings& is) {
+  const std::string ik = k + ".irradiance.";
+  if (ir["cube_size"]) r.integer(ir["cube_size"], ik + "cube_size", is.cube_size, 1, 1024);
+  if (ir["sh_window"]) readShWindow(r, ir["sh_window"], ik + "sh_window", is);
+  if (ir["sh_max_error"]) r.number(ir["sh_max_error"], ik + "sh_max_error", is.sh_max_error, 0.0, 10.0);
+}
+
+void readCdf(Reader& r, const YAML::Node& c, const std::string& k, CdfSettings& cs) {
+  if (c["width"] && r.integer(c["width"], k + ".cdf.width", cs.width, 2, 16384) && cs.width % 2)
+    r.error(c["width"], k + ".cdf.width", std::to_string(cs.width) + " is odd (the grid is width x width/2)");
+  if (c["alias"]) r.boolean(c["alias"], k + ".cdf.alias", cs.alias);
+  if (c["mis_compensation"]) r.boolean(c["mis_compensation"], k + ".cdf.mis_compensation", cs.mis_compensation);
+}
+
+// The product blocks: each false, true, or a map of its settings.
+void readProducts(Reader& r, const YAML::Node& jn, const std::string& k, Job& job) {
+  if (const YAML::Node sp = jn["specular"];
+      sp && r.product(sp, k + ".specular", job.specular, kSpecularKeys) && sp.IsMap())
+    readSpecular(r, sp, k, job.specular_settings);
+  if (const YAML::Node ir = jn["irradiance"];
+      ir && r.product(ir, k + ".irradiance", job.irradiance, kIrradianceKeys) && ir.IsMap())
+    readIrradiance(r, ir, k, job.irradiance_settings);
+  if (const YAML::Node d = jn["dfg"]; d && r.product(d, k + ".dfg", job.dfg, kDfgKeys) && d.IsMap()) {
+    if (d["size"]) r.integer(d["size"], k + ".dfg.size", job.dfg_settings.size, 1, 4096);
+    if (d["multiscatter"]) r.boolean(d["multiscatter"], k + ".dfg.multiscatter", job.dfg_settings.multiscatter);
+  }
+  if (const YAML::Node c = jn["cdf"]; c && r.product(c, k + ".cdf", job.cdf, kCdfKeys) && c.IsMap())
+    readCdf(r, c, k, job.cdf_settings);
+}
+
+// One job (defaults already merged under it); false when it is not a map.
+bool readJob(Reader& r, const YAML::Node& jn, const std::string& k, const fs::path& base, std::set<std::string>& names,
+             Job& job) {
+  if (!r.checkMap(jn, k, kJobKeys)) return false;
+  job.line = jn.Mark().line + 1;
+  const YAML::Node inputNode = jn["input"];
+  const bool glob = inputNode && inputNode.IsScalar() && hasWildcard(inputNode.Scalar());
+  readName(r, jn, k, glob, names, job);
+  readInput(r, jn, k, base, job.input);
+  if (jn["rotation_deg"]) r.number(jn["rotation_deg"], k + ".rotation_deg", job.rotation_deg, -3600, 3600);
+  if (const YAML::Node cs = jn["cube_size"]; cs && !(cs.IsScalar() && cs.Scalar() == "auto")) {
+    if (r.integer(cs, k + ".cube_size", job.cube_size, 1, 4096) && (job.cube_size & (job.cube_size - 1)))
+      r.error(cs, k + ".cube_size", std::to_string(job.cube_size) + " is not a power of two (or auto)");
+  }
+  readProducts(r, jn, k, job);
+  job.formats = {OutputFormat{}};
+  if (jn["formats"]) readFormats(r, jn["formats"], k + ".formats", job.formats);
+  return true;
+}
+
+// One job per file the glob matches (in its last component), named after the file, sorted.
+void expandGlob(Reader& r, const YAML::Node& inputNode, const std::string& k, const Job& job, std::vector<Job>& out) {
+  const fs::path pat(job.input.path);
+  std::vector<fs::path> matches;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(pat.parent_path(), ec))
+    if (e.is_regular_file() && fnmatch(pat.filename().c_str(), e.path().filename().c_str(), 0) == 0)
+      matches.push_back(e.path());
+  std::sort(matches.begin(), matches.end());
+  if (matches.empty()) r.error(inputNode, k + ".input", "no file matches " + job.input.path);
+  for (const fs::path& m : matches) {
+    Job g = job;
+    g.generated = true;
+    g.input.path = m.string();
+    std::string stem = m.stem().string();
+    for (char& c : stem)
+      if (!std::isalnum((unsigned char)c) && c != '_' && c != '.' && c != '-') c = '_';
+    g.name = job.name.empty() ? stem : job.name + "-" + stem;
+    out.push_back(g);
+  }
+}
+
+// include: other job files whose jobs join this one's (their output_dir and device are not used).
+std::vector<Job> readIncludes(Reader& r, const YAML::Node& inc, const fs::path& base,
+                              std::vector<SchemaError>& errors) {
+  std::vector<Job> included;
+  if (!inc.IsSequence()) {
+    r.error(inc, "include", "expected a list of job files");
+    return included;
+  }
+  for (size_t i = 0; i < inc.size(); ++i) {
+    std::string rel;
+    if (!r.string(inc[i], "include[" + std::to_string(i) + "]", rel)) continue;
+    const fs::path ip = (base / rel).lexically_normal();
+    static thread_local int depth = 0;
+    if (depth > 8) {
+      r.error(inc[i], "include[" + std::to_string(i) + "]", "includes nest deeper than 8 (a cycle?)");
+      continue;
+    }
+    ++depth;
+    ParsedJobFile sub = parseJobFile(ip.string());
+    --depth;
+    for (auto& e : sub.errors) errors.push_back(e);
+    for (auto& j : sub.file.jobs) included.push_back(j);
+  }
+  return included;
+}
+
+// The YAML document, or nothing (and the error) when it does not parse or is not a map.
+std::optional<YAML::Node> loadRoot(Reader& r, const std::string& text, const std::string& path,
+                                   std::vector<SchemaError>& errors) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    errors.push_back({path, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax: " + e.msg});
+    return std::nullopt;
+  }
+  if (!root.IsMap()) {
+    r.error(root, "", "expected a map with a 'jobs' list at the top level");
+    return std::nullopt;
+  }
+  return root;
+}
+
+// The jobs list, each job read with defaults merged under it; globs expand into a job per file.
+void readJobs(Reader& r, const YAML::Node& jobs, const YAML::Node& defaults, const fs::path& base,
+              std::set<std::string>& names, std::vector<Job>& out) {
+  for (size_t i = 0; jobs && i < jobs.size(); ++i) {
+    const YAML::Node jn = mergeUnder(defaults, jobs[i]);
+    const std::string k = "jobs[" + std::to_string(i) + "]";
+    Job job;
+    if (!readJob(r, jn, k, base, names, job)) continue;
+    if (hasWildcard(job.input.path) && !job.input.is_procedural) expandGlob(r, jn["input"], k, job, out);
+    else out.push_back(job);
   }
 }
 
@@ -331,17 +548,9 @@ ParsedJobFile parseJobText(const std::string& text, const std::string& path) {
   ParsedJobFile result;
   result.file.path = path;
   Reader r(path, result.errors);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    result.errors.push_back({path, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax: " + e.msg});
-    return result;
-  }
-  if (!root.IsMap()) {
-    r.error(root, "", "expected a map with a 'jobs' list at the top level");
-    return result;
-  }
+  const std::optional<YAML::Node> parsed = loadRoot(r, text, path, result.errors);
+  if (!parsed) return result;
+  const YAML::Node& root = *parsed;
   r.checkMap(root, "", kTopKeys);
   const fs::path base = fs::absolute(fs::path(path)).parent_path();
   std::string outDir = "out";
@@ -351,27 +560,8 @@ ParsedJobFile parseJobText(const std::string& text, const std::string& path) {
 
   const YAML::Node defaults = root["defaults"];
   if (defaults && !defaults.IsMap()) r.error(defaults, "defaults", "expected a map of job keys merged into every job");
-  // include: other job files whose jobs join this one's (their output_dir and device are not used).
   std::vector<Job> included;
-  if (const YAML::Node inc = root["include"]; inc) {
-    if (!inc.IsSequence()) r.error(inc, "include", "expected a list of job files");
-    else
-      for (size_t i = 0; i < inc.size(); ++i) {
-        std::string rel;
-        if (!r.string(inc[i], "include[" + std::to_string(i) + "]", rel)) continue;
-        const fs::path ip = (base / rel).lexically_normal();
-        static thread_local int depth = 0;
-        if (depth > 8) {
-          r.error(inc[i], "include[" + std::to_string(i) + "]", "includes nest deeper than 8 (a cycle?)");
-          continue;
-        }
-        ++depth;
-        ParsedJobFile sub = parseJobFile(ip.string());
-        --depth;
-        for (auto& e : sub.errors) result.errors.push_back(e);
-        for (auto& j : sub.file.jobs) included.push_back(j);
-      }
-  }
+  if (const YAML::Node inc = root["include"]; inc) included = readIncludes(r, inc, base, result.errors);
   const YAML::Node jobs = root["jobs"];
   if (!jobs && included.empty()) {
     r.error(root, "jobs", "missing: a job file needs a 'jobs' list (or an include)");
@@ -382,126 +572,7 @@ ParsedJobFile parseJobText(const std::string& text, const std::string& path) {
     return result;
   }
   std::set<std::string> names;
-  const std::regex nameRe("[A-Za-z0-9_.-]+");
-  for (size_t i = 0; jobs && i < jobs.size(); ++i) {
-    const YAML::Node jn = mergeUnder(defaults, jobs[i]);
-    const std::string k = "jobs[" + std::to_string(i) + "]";
-    if (!r.checkMap(jn, k, kJobKeys)) continue;
-    Job job;
-    job.line = jn.Mark().line + 1;
-    const YAML::Node inputNode = jn["input"];
-    const bool glob = inputNode && inputNode.IsScalar() && hasWildcard(inputNode.Scalar());
-    if (!jn["name"] && !glob) r.error(jn, k + ".name", "missing");
-    else if (jn["name"] && r.string(jn["name"], k + ".name", job.name)) {
-      if (!std::regex_match(job.name, nameRe) || job.name == "." || job.name == "..")
-        r.error(jn["name"], k + ".name", "'" + job.name + "' must match [A-Za-z0-9_.-]+ and not be . or ..");
-      else if (!glob && !names.insert(job.name).second)
-        r.error(jn["name"], k + ".name", "duplicate job name '" + job.name + "'");
-    }
-    const YAML::Node in = jn["input"];
-    auto readPath = [&](const YAML::Node& n, const std::string& key) {
-      std::string written;
-      if (!r.string(n, key, written)) return;
-      job.input.path = (base / written).lexically_normal().string();
-      std::error_code ec;
-      if (hasWildcard(job.input.path)) {
-        // A glob: one job per matching file (expanded below).
-      } else if (job.input.path.find("{face}") != std::string::npos) {
-        try {
-          facePaths(job.input.path);
-        } catch (const std::exception& e) {
-          r.error(n, key, e.what());
-        }
-      } else if (!fs::is_regular_file(job.input.path, ec)) {
-        r.error(n, key, "file not found: " + job.input.path);
-      }
-    };
-    if (!in) r.error(jn, k + ".input", "missing: a map path, {path: ..., layout: ...} or {procedural: sky}");
-    else if (in.IsMap() && in["procedural"]) {
-      job.input.is_procedural = true;
-      readProcedural(r, in, k + ".input", job.input.procedural);
-    } else if (in.IsMap()) {
-      r.checkMap(in, k + ".input", {"path", "layout", "scale"});
-      if (!in["path"]) r.error(in, k + ".input.path", "missing (or give procedural: sky, constant or point)");
-      else readPath(in["path"], k + ".input.path");
-      if (in["layout"])
-        r.choice(in["layout"], k + ".input.layout", job.input.layout, {"auto", "equirect", "cross", "strip", "faces"});
-      if (in["scale"]) r.number(in["scale"], k + ".input.scale", job.input.scale, 1e-12, 1e12);
-    } else {
-      readPath(in, k + ".input");
-    }
-    if (jn["rotation_deg"]) r.number(jn["rotation_deg"], k + ".rotation_deg", job.rotation_deg, -3600, 3600);
-    if (const YAML::Node cs = jn["cube_size"]; cs && !(cs.IsScalar() && cs.Scalar() == "auto")) {
-      if (r.integer(cs, k + ".cube_size", job.cube_size, 1, 4096) && (job.cube_size & (job.cube_size - 1)))
-        r.error(cs, k + ".cube_size", std::to_string(job.cube_size) + " is not a power of two (or auto)");
-    }
-    if (const YAML::Node sp = jn["specular"];
-        sp && r.product(sp, k + ".specular", job.specular, kSpecularKeys) && sp.IsMap()) {
-      SpecularSettings& ss = job.specular_settings;
-      const std::string sk = k + ".specular.";
-      if (sp["levels"]) r.integer(sp["levels"], sk + "levels", ss.levels, 1, 13);
-      if (sp["min_face_size"] && r.integer(sp["min_face_size"], sk + "min_face_size", ss.min_face_size, 1, 4096) &&
-          (ss.min_face_size & (ss.min_face_size - 1)))
-        r.error(sp["min_face_size"], sk + "min_face_size", std::to_string(ss.min_face_size) + " is not a power of two");
-      if (sp["error_target"]) r.number(sp["error_target"], sk + "error_target", ss.error_target, 1e-4, 0.5);
-      if (sp["samples"]) r.integer(sp["samples"], sk + "samples", ss.samples, 1, 65536);
-      if (sp["method"]) r.choice(sp["method"], sk + "method", ss.method, {"auto", "fis", "quadrature"});
-    }
-    if (const YAML::Node ir = jn["irradiance"];
-        ir && r.product(ir, k + ".irradiance", job.irradiance, kIrradianceKeys) && ir.IsMap()) {
-      IrradianceSettings& is = job.irradiance_settings;
-      const std::string ik = k + ".irradiance.";
-      if (ir["cube_size"]) r.integer(ir["cube_size"], ik + "cube_size", is.cube_size, 1, 1024);
-      if (const YAML::Node w = ir["sh_window"]; w) {
-        double cutoff;
-        if (w.IsScalar() && (w.Scalar() == "none" || w.Scalar() == "auto")) is.sh_window = w.Scalar();
-        else if (w.IsScalar() && YAML::convert<double>::decode(w, cutoff)) {
-          if (r.number(w, ik + "sh_window", cutoff, 1.0, 1e4)) {
-            is.sh_window = "cutoff";
-            is.sh_window_cutoff = cutoff;
-          }
-        } else
-          r.error(w, ik + "sh_window", "expected none, auto or a cutoff number (1 to 10000), got " + Reader::describe(w));
-      }
-      if (ir["sh_max_error"]) r.number(ir["sh_max_error"], ik + "sh_max_error", is.sh_max_error, 0.0, 10.0);
-    }
-    if (const YAML::Node d = jn["dfg"]; d && r.product(d, k + ".dfg", job.dfg, kDfgKeys) && d.IsMap()) {
-      if (d["size"]) r.integer(d["size"], k + ".dfg.size", job.dfg_settings.size, 1, 4096);
-      if (d["multiscatter"]) r.boolean(d["multiscatter"], k + ".dfg.multiscatter", job.dfg_settings.multiscatter);
-    }
-    if (const YAML::Node c = jn["cdf"]; c && r.product(c, k + ".cdf", job.cdf, kCdfKeys) && c.IsMap()) {
-      CdfSettings& cs = job.cdf_settings;
-      if (c["width"] && r.integer(c["width"], k + ".cdf.width", cs.width, 2, 16384) && cs.width % 2)
-        r.error(c["width"], k + ".cdf.width", std::to_string(cs.width) + " is odd (the grid is width x width/2)");
-      if (c["alias"]) r.boolean(c["alias"], k + ".cdf.alias", cs.alias);
-      if (c["mis_compensation"]) r.boolean(c["mis_compensation"], k + ".cdf.mis_compensation", cs.mis_compensation);
-    }
-    job.formats = {OutputFormat{}};
-    if (jn["formats"]) readFormats(r, jn["formats"], k + ".formats", job.formats);
-    if (hasWildcard(job.input.path) && !job.input.is_procedural) {
-      // One job per file the pattern matches (in its last component), named after the file, sorted.
-      const fs::path pat(job.input.path);
-      std::vector<fs::path> matches;
-      std::error_code ec;
-      for (const auto& e : fs::directory_iterator(pat.parent_path(), ec))
-        if (e.is_regular_file() && fnmatch(pat.filename().c_str(), e.path().filename().c_str(), 0) == 0)
-          matches.push_back(e.path());
-      std::sort(matches.begin(), matches.end());
-      if (matches.empty()) r.error(inputNode, k + ".input", "no file matches " + job.input.path);
-      for (const fs::path& m : matches) {
-        Job g = job;
-        g.generated = true;
-        g.input.path = m.string();
-        std::string stem = m.stem().string();
-        for (char& c : stem)
-          if (!std::isalnum((unsigned char)c) && c != '_' && c != '.' && c != '-') c = '_';
-        g.name = job.name.empty() ? stem : job.name + "-" + stem;
-        result.file.jobs.push_back(g);
-      }
-      continue;
-    }
-    result.file.jobs.push_back(job);
-  }
+  readJobs(r, jobs, defaults, base, names, result.file.jobs);
   for (Job& j : included) {
     j.generated = true;
     result.file.jobs.push_back(j);

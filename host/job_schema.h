@@ -19,60 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "cdf.h"
-#include "exr_writer.h"
-#include "irradiance.h"
-#include "procedural.h"
-#include "specular_plan.h"
+#include "job_settings.h"
 
 namespace envbake {
-
-struct OutputFormat {
-  std::string format = "exr";   // exr | png | hdr
-  ExrSettings exr;
-  std::string layout = "faces";  // faces | strip (exr) | equirect
-  // png: 8-bit RGBA with an RGBM or RGBD encoding (host/ldr_encoding.h)
-  std::string encoding = "rgbm";  // rgbm | rgbd
-  std::string preset = "";        // karis | three | three16 | playcanvas | filament | babylon | custom; "" = by encoding
-  double range = 0;               // 0: the preset's; < 0: auto
-  double gamma = 0;               // 0: the preset's
-  double range_cap = 256;         // the largest range auto may pick
-};
-
-struct InputSpec {
-  bool is_procedural = false;
-  std::string path;             // resolved against the job file's folder; may hold a {face} pattern
-  std::string layout = "auto";  // auto | equirect | cross | strip | faces
-  double scale = 1.0;           // input_scale: multiplies every texel (LDR inputs after sRGB decoding)
-  ProceduralSpec procedural;
-};
-
-struct DfgSettings {
-  int size = 128;
-  bool multiscatter = false;
-};
-
-struct Job {
-  std::string name;
-  InputSpec input;
-  double rotation_deg = 0.0;
-  int cube_size = 0;  // 0: auto (autoCubeSize of the source width)
-  bool specular = true, irradiance = true, dfg = true, cdf = false;
-  SpecularSettings specular_settings;
-  IrradianceSettings irradiance_settings;
-  CdfSettings cdf_settings;
-  DfgSettings dfg_settings;
-  std::vector<OutputFormat> formats;
-  int line = 0;
-  bool generated = false;  // made by an input glob or brought in by include
-};
-
-struct JobFile {
-  std::string path;
-  std::string output_dir;  // resolved
-  std::string device = "auto";
-  std::vector<Job> jobs;
-};
 
 struct SchemaError {
   std::string file;

@@ -20,8 +20,6 @@ double luminance(double r, double g, double b) { return 0.2126 * r + 0.7152 * g 
 uint8_t toByte(double v) { return uint8_t(std::clamp(std::lround(v), 0L, 255L)); }
 
 void checkPreset(const LdrPreset& p) {
-  if (p.encoding != "rgbm" && p.encoding != "rgbd")
-    throw std::runtime_error("LDR preset '" + p.name + "': encoding must be rgbm or rgbd, not '" + p.encoding + "'");
   if (!std::isfinite(p.range) || p.range <= 0)
     throw std::runtime_error("LDR preset '" + p.name + "': range must be finite and > 0, not " + num(p.range));
   if (!std::isfinite(p.gamma) || p.gamma < 0.1 || p.gamma > 10)
@@ -33,7 +31,7 @@ void checkPreset(const LdrPreset& p) {
 // One texel, both ways. Encoding in double; the decode is the formula of the header.
 void encodeTexel(const LdrPreset& p, const double lin[3], uint8_t out[4]) {
   const double invG = 1.0 / p.gamma;
-  if (p.encoding == "rgbm") {
+  if (p.encoding == LdrEncoding::Rgbm) {
     double v[3];
     for (int c = 0; c < 3; ++c) v[c] = p.gamma == 1.0 ? lin[c] : std::pow(lin[c], invG);
     const double m = std::max({v[0], v[1], v[2]}) / p.range;
@@ -57,7 +55,7 @@ void decodeTexel(const LdrPreset& p, const uint8_t in[4], double lin[3]) {
   const double a = in[3];
   for (int c = 0; c < 3; ++c) {
     const double C = in[c] / 255.0;
-    if (p.encoding == "rgbm") {
+    if (p.encoding == LdrEncoding::Rgbm) {
       const double v = C * (a / 255.0) * p.range;
       lin[c] = p.gamma == 1.0 ? v : std::pow(v, p.gamma);
     } else {
@@ -68,33 +66,40 @@ void decodeTexel(const LdrPreset& p, const uint8_t in[4], double lin[3]) {
 
 }  // namespace
 
-const std::vector<std::string>& ldrPresetNames() {
-  static const std::vector<std::string> names{"karis", "three", "three16", "playcanvas", "filament", "babylon"};
-  return names;
+const std::vector<PngPreset>& ldrNamedPresets() {
+  using P = PngPreset;
+  static const std::vector<PngPreset> presets{P::Karis, P::Three, P::Three16, P::PlayCanvas, P::Filament, P::Babylon};
+  return presets;
 }
 
-LdrPreset ldrPreset(const std::string& name) {
-  if (name == "karis") return {"karis", "rgbm", 6.0, 2.2, 0.0};
-  if (name == "three") return {"three", "rgbm", 7.0, 1.0, 0.0};
-  if (name == "three16") return {"three16", "rgbm", 16.0, 1.0, 0.0};
-  if (name == "playcanvas") return {"playcanvas", "rgbm", 8.0, 2.0, 0.0};
-  if (name == "filament") return {"filament", "rgbm", 16.0, 2.0, 1.0 / 16.0};
-  if (name == "babylon") return {"babylon", "rgbd", 255.0, 2.2, 0.0};
+LdrPreset ldrPreset(PngPreset preset) {
+  constexpr LdrEncoding M = LdrEncoding::Rgbm, D = LdrEncoding::Rgbd;
+  const std::string n = name(preset);
+  switch (preset) {
+    case PngPreset::Karis: return {n, M, 6.0, 2.2, 0.0};
+    case PngPreset::Three: return {n, M, 7.0, 1.0, 0.0};
+    case PngPreset::Three16: return {n, M, 16.0, 1.0, 0.0};
+    case PngPreset::PlayCanvas: return {n, M, 8.0, 2.0, 0.0};
+    case PngPreset::Filament: return {n, M, 16.0, 2.0, 1.0 / 16.0};
+    case PngPreset::Babylon: return {n, D, 255.0, 2.2, 0.0};
+    case PngPreset::ByEncoding:
+    case PngPreset::Custom: break;
+  }
   std::string known;
-  for (const auto& n : ldrPresetNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::runtime_error("unknown LDR preset '" + name + "' (known: " + known +
+  for (PngPreset p : ldrNamedPresets()) known += (known.empty() ? "" : ", ") + std::string(name(p));
+  throw std::runtime_error("LDR preset '" + n + "' is not a named one (known: " + known +
                            "; or custom with a range and a gamma)");
 }
 
-LdrPreset ldrCustomPreset(const std::string& encoding, double range, double gamma) {
-  LdrPreset p{"custom", encoding, range, gamma, 0.0};
+LdrPreset ldrCustomPreset(LdrEncoding encoding, double range, double gamma) {
+  LdrPreset p{name(PngPreset::Custom), encoding, range, gamma, 0.0};
   checkPreset(p);
   return p;
 }
 
 std::string ldrDecodeFormula(const LdrPreset& p) {
   const std::string tail = ", C = byte/255";
-  if (p.encoding == "rgbm") {
+  if (p.encoding == LdrEncoding::Rgbm) {
     std::string f = "C.rgb * C.a * " + num(p.range);
     f = p.gamma == 1.0 ? "linear = " + f : "linear = (" + f + ")^" + num(p.gamma);
     return f + tail;
@@ -104,15 +109,15 @@ std::string ldrDecodeFormula(const LdrPreset& p) {
   return "linear = " + rgb + scale + " / C.a" + tail;
 }
 
-double ldrTop(const LdrPreset& p) { return p.encoding == "rgbm" ? std::pow(p.range, p.gamma) : p.range; }
+double ldrTop(const LdrPreset& p) { return p.encoding == LdrEncoding::Rgbm ? std::pow(p.range, p.gamma) : p.range; }
 
 double ldrPrecisionFloor(const LdrPreset& p) {
-  if (p.encoding == "rgbm") return std::pow(p.range * std::max(1.0 / 255.0, p.m_floor), p.gamma);
+  if (p.encoding == LdrEncoding::Rgbm) return std::pow(p.range * std::max(1.0 / 255.0, p.m_floor), p.gamma);
   return p.range / 255.0;
 }
 
 double ldrRangeNeeded(const LdrPreset& p, double maxLinear) {
-  return p.encoding == "rgbm" ? std::pow(maxLinear, 1.0 / p.gamma) : maxLinear;
+  return p.encoding == LdrEncoding::Rgbm ? std::pow(maxLinear, 1.0 / p.gamma) : maxLinear;
 }
 
 double autoRange(double maxValue, double cap) {
@@ -145,7 +150,7 @@ LdrEncoded encodeLdr(const float* rgb, size_t texels, const LdrPreset& p) {
     const double yIn = luminance(lin[0], lin[1], lin[2]);
     totalY += yIn;
     // Clipping is decided in the range's own units, exactly as the encoder sees it.
-    const bool clipped = p.encoding == "rgbm" ? ldrRangeNeeded(p, l) > p.range : l > p.range;
+    const bool clipped = p.encoding == LdrEncoding::Rgbm ? ldrRangeNeeded(p, l) > p.range : l > p.range;
     double err = 0;
     for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(dec[c] - lin[c]));
     if (clipped) {

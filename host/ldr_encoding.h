@@ -47,23 +47,25 @@
 #include <string>
 #include <vector>
 
+#include "settings_enums.h"
+
 namespace envbake {
 
 struct LdrPreset {
-  std::string name;
-  std::string encoding;  // "rgbm" | "rgbd"
+  std::string name;      // the preset's name (name(PngPreset)), for manifests and messages
+  LdrEncoding encoding = LdrEncoding::Rgbm;
   double range = 1.0;    // RGBM: the top of C.rgb * C.a * range (before gamma); RGBD: the decoded linear top
   double gamma = 1.0;    // decode exponent (1 = linear)
   double m_floor = 0.0;  // RGBM only: the lowest multiplier written (Filament 1/16)
 };
 
-// The named presets above, in a fixed order (not "custom").
-const std::vector<std::string>& ldrPresetNames();
-// A named preset; throws std::runtime_error on an unknown name, listing the known ones.
-LdrPreset ldrPreset(const std::string& name);
-// Either generic form with the given range and gamma, named "custom". Throws std::runtime_error on an unknown
-// encoding, a range that is not finite and > 0, or a gamma outside [0.1, 10].
-LdrPreset ldrCustomPreset(const std::string& encoding, double range, double gamma);
+// The named presets above, in a fixed order (not custom, not by-encoding).
+const std::vector<PngPreset>& ldrNamedPresets();
+// A named preset; throws std::runtime_error for custom and by-encoding, listing the named ones.
+LdrPreset ldrPreset(PngPreset preset);
+// Either generic form with the given range and gamma, named "custom". Throws std::runtime_error on a range that is
+// not finite and > 0, or a gamma outside [0.1, 10].
+LdrPreset ldrCustomPreset(LdrEncoding encoding, double range, double gamma);
 
 // The decode formula, spelled out with the preset's numbers, e.g.
 // "linear = (C.rgb * C.a * 6)^2.2, C = byte/255".

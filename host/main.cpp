@@ -298,7 +298,8 @@ int cmdInfo(const std::string& path) {
     std::cout << "file:                " << path << "\n"
               << "format:              " << m.file_format << ", " << m.channels << " channel(s)\n"
               << "resolution:          " << m.image.width << "x" << m.image.height << "\n"
-              << "layout guess:        " << m.layout_guess << (m.envmap.empty() ? "" : " (envmap " + m.envmap + ")")
+              << "layout guess:        " << layoutGuessName(m.layout_guess)
+              << (m.envmap == ExrEnvmap::None ? "" : " (envmap " + std::string(name(m.envmap)) + ")")
               << "\n"
               << "min luminance:       " << s.min_luminance << "\n"
               << "max luminance:       " << s.max_luminance << "\n"

@@ -12,14 +12,16 @@
 
 namespace envbake {
 
-std::string guessLayout(int width, int height, const std::string& envmap) {
-  if (envmap == "latlong") return "equirect";
-  if (envmap == "cube") return "strip";
-  if (width == 2 * height) return "equirect";
-  if (width * 3 == height * 4 || width * 4 == height * 3) return "cross";
-  if (height == 6 * width || width == 6 * height) return "strip";
-  return "unknown";
+std::optional<InputLayout> guessLayout(int width, int height, ExrEnvmap envmap) {
+  if (envmap == ExrEnvmap::Latlong) return InputLayout::Equirect;
+  if (envmap == ExrEnvmap::Cube) return InputLayout::Strip;
+  if (width == 2 * height) return InputLayout::Equirect;
+  if (width * 3 == height * 4 || width * 4 == height * 3) return InputLayout::Cross;
+  if (height == 6 * width || width == 6 * height) return InputLayout::Strip;
+  return std::nullopt;
 }
+
+const char* layoutGuessName(const std::optional<InputLayout>& guess) { return guess ? name(*guess) : "unknown"; }
 
 SanitiseCounts sanitise(std::vector<float>& rgb) {
   SanitiseCounts c;
@@ -54,7 +56,8 @@ namespace {
 struct RawImage {
   int width = 0, height = 0, channels = 0;
   std::vector<float> rgb;
-  std::string format, envmap;
+  std::string format;
+  ExrEnvmap envmap = ExrEnvmap::None;
   std::vector<std::string> warnings;
 };
 
@@ -82,8 +85,8 @@ RawImage readImage(const std::string& path) {
   r.format = in->format_name();
   r.channels = spec.nchannels;
   const std::string texfmt = spec.get_string_attribute("textureformat");
-  if (texfmt == "LatLong Environment") r.envmap = "latlong";
-  else if (texfmt == "CubeFace Environment") r.envmap = "cube";
+  if (texfmt == "LatLong Environment") r.envmap = ExrEnvmap::Latlong;
+  else if (texfmt == "CubeFace Environment") r.envmap = ExrEnvmap::Cube;
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
     throw MapError(path + ": image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
                    std::to_string(spec.nchannels) + " channels, too small for an environment");
@@ -163,73 +166,91 @@ std::vector<std::string> facePaths(const std::string& pattern) {
   throw MapError(pattern + ": no complete set of six face files (tried {face} = " + tried + ")");
 }
 
+namespace {
+
+// Six square face files of one size, by a {face} pattern, into a cube.
+CubeMap readFaceFiles(const std::string& pattern, LoadedMap& out) {
+  CubeMap cube;
+  const std::vector<std::string> paths = facePaths(pattern);
+  for (int f = 0; f < 6; ++f) {
+    RawImage r = readImage(paths[f]);
+    if (r.width != r.height) throw MapError(paths[f] + ": a face must be square, got " + std::to_string(r.width) +
+                                            "x" + std::to_string(r.height));
+    if (f == 0) {
+      cube = CubeMap(r.width);
+      out.file_format = r.format;
+      out.channels = r.channels;
+    } else if (r.width != cube.size) {
+      throw MapError(paths[f] + ": face is " + std::to_string(r.width) + " wide, " + paths[0] + " is " +
+                     std::to_string(cube.size));
+    }
+    const SanitiseCounts c = sanitise(r.rgb);
+    warnCounts(paths[f], c, out.warnings);
+    addCounts(out.counts, c);
+    for (auto& w : r.warnings) out.warnings.push_back(w);
+    std::copy(r.rgb.begin(), r.rgb.end(), cube.at(f, 0, 0));
+  }
+  out.layout = InputLayout::Faces;
+  out.layout_guess = InputLayout::Faces;
+  out.cube_layout = "six files " + paths[0] + " ... " + paths[5] + ", each in docs/conventions.md orientation";
+  return cube;
+}
+
+// A cross (4:3 or 3:4) or a strip (1:6 or 6:1) into a cube.
+CubeMap readCubeLayout(const std::string& path, const RawImage& r, InputLayout layout, LoadedMap& out) {
+  const bool cross = layout == InputLayout::Cross;
+  CubeLayout cl;
+  if (cross && r.width * 3 == r.height * 4) cl = CubeLayout::HorizontalCross;
+  else if (cross && r.width * 4 == r.height * 3) cl = CubeLayout::VerticalCross;
+  else if (!cross && r.height == 6 * r.width) cl = CubeLayout::VerticalStrip;
+  else if (!cross && r.width == 6 * r.height) cl = CubeLayout::HorizontalStrip;
+  else
+    throw MapError(path + ": " + std::to_string(r.width) + "x" + std::to_string(r.height) + " is not a " +
+                   name(layout) + " (a cross is 4:3 or 3:4, a strip 1:6 or 6:1)");
+  out.cube_layout = cubeLayoutName(cl);
+  try {
+    return cubeFromLayout(r.rgb, r.width, r.height, cl);
+  } catch (const std::exception& e) {
+    throw MapError(path + ": " + e.what());
+  }
+}
+
+// One image file in the layout asked for (or guessed): an equirect into out.image, a cube layout into the cube
+// returned (empty for an equirect).
+CubeMap readSingleFile(const std::string& path, InputLayout asked, LoadedMap& out) {
+  RawImage r = readImage(path);
+  out.file_format = r.format;
+  out.channels = r.channels;
+  out.envmap = r.envmap;
+  out.warnings = r.warnings;
+  out.layout_guess = guessLayout(r.width, r.height, r.envmap);
+  const std::optional<InputLayout> layout = asked == InputLayout::Auto ? out.layout_guess : asked;
+  if (layout) out.layout = *layout;
+  out.counts = sanitise(r.rgb);
+  warnCounts(path, out.counts, out.warnings);
+  const std::string size = std::to_string(r.width) + "x" + std::to_string(r.height);
+  if (layout == InputLayout::Cross || layout == InputLayout::Strip) return readCubeLayout(path, r, *layout, out);
+  if (layout != InputLayout::Equirect)
+    throw MapError(path + ": cannot tell the layout of a " + size +
+                   " image (2:1 equirect, 4:3 or 3:4 cross, 1:6 or 6:1 strip, or a {face} pattern); set it");
+  if (r.width != 2 * r.height)
+    throw MapError(path + ": an equirect map is 2:1, this one is " + size + " (set the input's layout)");
+  out.image.width = r.width;
+  out.image.height = r.height;
+  out.image.rgb = std::move(r.rgb);
+  // OpenEXR's latlong puts +Z at the centre column (u_ours = u_exr + 0.25): a turn of -90 degrees about +Y.
+  if (out.envmap == ExrEnvmap::Latlong) out.image.yaw_deg = -90.0;
+  return CubeMap();
+}
+
+}  // namespace
+
 LoadedMap loadMap(const std::string& path, const LoadOptions& opt) {
   LoadedMap out;
-  CubeMap cube;
   const bool pattern = path.find("{face}") != std::string::npos;
-  if (pattern || opt.layout == "faces") {
-    if (!pattern) throw MapError(path + ": layout faces needs a path pattern with {face} (e.g. maps/sky_{face}.hdr)");
-    const std::vector<std::string> paths = facePaths(path);
-    for (int f = 0; f < 6; ++f) {
-      RawImage r = readImage(paths[f]);
-      if (r.width != r.height) throw MapError(paths[f] + ": a face must be square, got " + std::to_string(r.width) +
-                                              "x" + std::to_string(r.height));
-      if (f == 0) {
-        cube = CubeMap(r.width);
-        out.file_format = r.format;
-        out.channels = r.channels;
-      } else if (r.width != cube.size) {
-        throw MapError(paths[f] + ": face is " + std::to_string(r.width) + " wide, " + paths[0] + " is " +
-                       std::to_string(cube.size));
-      }
-      const SanitiseCounts c = sanitise(r.rgb);
-      warnCounts(paths[f], c, out.warnings);
-      addCounts(out.counts, c);
-      for (auto& w : r.warnings) out.warnings.push_back(w);
-      std::copy(r.rgb.begin(), r.rgb.end(), cube.at(f, 0, 0));
-    }
-    out.layout = "faces";
-    out.layout_guess = "faces";
-    out.cube_layout = "six files " + paths[0] + " ... " + paths[5] + ", each in docs/conventions.md orientation";
-  } else {
-    RawImage r = readImage(path);
-    out.file_format = r.format;
-    out.channels = r.channels;
-    out.envmap = r.envmap;
-    out.warnings = r.warnings;
-    out.layout_guess = guessLayout(r.width, r.height, r.envmap);
-    out.layout = opt.layout == "auto" ? out.layout_guess : opt.layout;
-    out.counts = sanitise(r.rgb);
-    warnCounts(path, out.counts, out.warnings);
-    const std::string size = std::to_string(r.width) + "x" + std::to_string(r.height);
-    if (out.layout == "equirect") {
-      if (r.width != 2 * r.height)
-        throw MapError(path + ": an equirect map is 2:1, this one is " + size + " (set the input's layout)");
-      out.image.width = r.width;
-      out.image.height = r.height;
-      out.image.rgb = std::move(r.rgb);
-      // OpenEXR's latlong puts +Z at the centre column (u_ours = u_exr + 0.25): a turn of -90 degrees about +Y.
-      if (out.envmap == "latlong") out.image.yaw_deg = -90.0;
-    } else if (out.layout == "cross" || out.layout == "strip") {
-      CubeLayout cl;
-      if (out.layout == "cross" && r.width * 3 == r.height * 4) cl = CubeLayout::HorizontalCross;
-      else if (out.layout == "cross" && r.width * 4 == r.height * 3) cl = CubeLayout::VerticalCross;
-      else if (out.layout == "strip" && r.height == 6 * r.width) cl = CubeLayout::VerticalStrip;
-      else if (out.layout == "strip" && r.width == 6 * r.height) cl = CubeLayout::HorizontalStrip;
-      else
-        throw MapError(path + ": " + size + " is not a " + out.layout +
-                       " (a cross is 4:3 or 3:4, a strip 1:6 or 6:1)");
-      try {
-        cube = cubeFromLayout(r.rgb, r.width, r.height, cl);
-      } catch (const std::exception& e) {
-        throw MapError(path + ": " + e.what());
-      }
-      out.cube_layout = cubeLayoutName(cl);
-    } else {
-      throw MapError(path + ": cannot tell the layout of a " + size +
-                     " image (2:1 equirect, 4:3 or 3:4 cross, 1:6 or 6:1 strip, or a {face} pattern); set it");
-    }
-  }
+  if (!pattern && opt.layout == InputLayout::Faces)
+    throw MapError(path + ": layout faces needs a path pattern with {face} (e.g. maps/sky_{face}.hdr)");
+  CubeMap cube = pattern ? readFaceFiles(path, out) : readSingleFile(path, opt.layout, out);
   if (cube.size > 0) {
     // Products that need an equirect (the CDFs, a rotated cube) read one four times the face size wide; the
     // specular and irradiance products read the cube itself (host/specular.h, native).

@@ -1,14 +1,24 @@
 // Reads an environment map from disk through OpenImageIO and sanitises it: NaN and negative texels become 0,
 // +Inf becomes the largest finite value in the map. Each kind is counted so the caller can warn.
 #pragma once
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "cube_map.h"
 #include "equirect_image.h"
+#include "settings_enums.h"
 
 namespace envbake {
+
+// OpenEXR's envmap attribute, as OpenImageIO reports it (textureformat); None when the file has none.
+enum class ExrEnvmap { None, Latlong, Cube };
+template <>
+struct EnumNames<ExrEnvmap> {
+  static constexpr std::array<EnumEntry<ExrEnvmap>, 3> entries{
+      {{ExrEnvmap::None, ""}, {ExrEnvmap::Latlong, "latlong"}, {ExrEnvmap::Cube, "cube"}}};
+};
 
 struct SanitiseCounts {
   size_t nan_texels = 0;       // texels with a NaN in any channel (set to 0)
@@ -19,16 +29,16 @@ struct SanitiseCounts {
 };
 
 struct LoadOptions {
-  std::string layout = "auto";  // auto | equirect | cross | strip | faces
+  InputLayout layout = InputLayout::Auto;
   double scale = 1.0;           // multiplies every texel after decoding (input_scale)
 };
 
 struct LoadedMap {
   EquirectImage image;        // cube layouts arrive as an equirect 4 x the face size wide
-  std::string layout;         // "equirect" | "cross" | "strip" | "faces"
-  std::string layout_guess;   // what the aspect ratio and envmap attribute suggest
-  std::string file_format;    // OpenImageIO format name
-  std::string envmap;         // OpenEXR envmap attribute ("latlong", "cube") or ""
+  InputLayout layout = InputLayout::Equirect;  // as read: never Auto
+  std::optional<InputLayout> layout_guess;     // what the aspect ratio and envmap attribute suggest, if anything
+  std::string file_format;                     // OpenImageIO format name
+  ExrEnvmap envmap = ExrEnvmap::None;
   int channels = 0;
   SanitiseCounts counts;
   std::vector<std::string> warnings;
@@ -47,8 +57,10 @@ struct MapError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Guesses the layout from the aspect ratio and OpenEXR's envmap attribute.
-std::string guessLayout(int width, int height, const std::string& envmap);
+// Guesses the layout from the aspect ratio and OpenEXR's envmap attribute; nothing when neither tells.
+std::optional<InputLayout> guessLayout(int width, int height, ExrEnvmap envmap);
+// The guess in words: its layout's name, or "unknown".
+const char* layoutGuessName(const std::optional<InputLayout>& guess);
 
 // Reads the first subimage, mip level 0, the first three channels (one channel is read as grey, alpha is ignored),
 // in any layout: equirect (2:1, EXR latlong turned onto our convention), cross (4:3 horizontal, 3:4 vertical), strip

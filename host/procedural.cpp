@@ -36,7 +36,7 @@ EquirectImage generateProcedural(ClRuntime& cl, const ProceduralSpec& s) {
     cl::Program& prog = cl.program("procedural.cl");
     cl::Buffer out = cl.buffer(CL_MEM_WRITE_ONLY, pixels.size() * sizeof(cl_float4));
     cl::Kernel k;
-    if (s.kind == "sky") {
+    if (s.kind == ProceduralKind::Sky) {
       const Vec3 sd = elevationAzimuthDirection(s.sun_elevation_deg, s.sun_azimuth_deg);
       const double radius = 0.5 * s.sun_diameter_deg * kPi / 180.0;
       const double diskOmega = 2.0 * kPi * (1.0 - std::cos(radius));
@@ -60,7 +60,7 @@ EquirectImage generateProcedural(ClRuntime& cl, const ProceduralSpec& s) {
       k.setArg(10, cl_int(tiny ? sunTexel : -1));
       k.setArg(11, cl_float(tiny ? std::min(1.0, diskOmega / texelOmega) : 0.0));
     } else {
-      const bool point = s.kind == "point";
+      const bool point = s.kind == ProceduralKind::Point;
       const int t = point ? texelOf(elevationAzimuthDirection(s.elevation_deg, s.azimuth_deg), w, h) : -1;
       k = cl::Kernel(prog, "procedural_fill");
       k.setArg(0, out);

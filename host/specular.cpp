@@ -146,7 +146,7 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
     cl::Program& prog = cl.program("specular.cl");
     cl::Buffer dst = cl.buffer(CL_MEM_WRITE_ONLY, size_t(6) * n * n * sizeof(cl_float4));
     auto t1 = std::chrono::steady_clock::now();
-    if (p.method == "quadrature") {
+    if (p.method == LevelMethod::Quadrature) {
       const int lv = int(std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), p.quadrature_face_size) -
                          src.pyramid_sizes.begin());
       if (lv >= levels) throw std::runtime_error("quadrature face size is not a pyramid level (internal error)");

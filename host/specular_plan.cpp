@@ -56,7 +56,7 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
     p.roughness = count > 1 ? double(k) / (count - 1) : 0.0;
     p.alpha = p.roughness * p.roughness;
     if (k == 0) {
-      p.method = "footprint";
+      p.method = LevelMethod::Footprint;
       p.why = "level 0 is the environment box-filtered to its face size";
       out.push_back(p);
       continue;
@@ -72,24 +72,24 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
     const double fisCost = kFisCostPerDraw * draws, quadCost = 6.0 * np * np;
     const bool fisMeets = fisError(cv, p.alpha, draws) <= target, quadMeets = quadError(p.alpha, np) <= target;
     bool useQuad;
-    if (s.method == "quadrature") useQuad = true;
-    else if (s.method == "fis") useQuad = false;
+    if (s.method == SpecularMethod::Quadrature) useQuad = true;
+    else if (s.method == SpecularMethod::Fis) useQuad = false;
     else if (s.samples > 0) useQuad = false;
     else if (fisMeets != quadMeets) useQuad = quadMeets;
     else useQuad = quadCost <= fisCost;
     if (useQuad) {
-      p.method = "quadrature";
+      p.method = LevelMethod::Quadrature;
       p.quadrature_face_size = np;
       p.estimated_error = quadError(p.alpha, np);
     } else {
-      p.method = "fis";
+      p.method = LevelMethod::Fis;
       p.samples = draws;
       p.estimated_error = fisError(cv, p.alpha, draws);
     }
     p.why = fmt("remainder cv %.3f, alpha %.4f, target %.4f: ", cv, p.alpha, target) +
             fmt("fis needs %.0f draws (est. %.4f, cost %.0f); ", draws, fisError(cv, p.alpha, draws), fisCost) +
             fmt("quadrature needs face %.0f (est. %.4f, cost %.0f)", np, quadError(p.alpha, np), quadCost) +
-            (s.method != "auto" ? "; method forced" : s.samples > 0 ? "; samples forced" : "");
+            (s.method != SpecularMethod::Auto ? "; method forced" : s.samples > 0 ? "; samples forced" : "");
     out.push_back(p);
   }
   return out;

@@ -7,15 +7,17 @@
 
 #include "bright_texels.h"
 #include "equirect_image.h"
+#include "job_settings.h"
+#include "settings_enums.h"
 
 namespace envbake {
 
-struct SpecularSettings {
-  int levels = 0;               // 0: from cube_size down to min_face_size
-  int min_face_size = 8;
-  double error_target = 0.01;   // relative RMSE the rule aims at
-  int samples = 0;              // > 0 forces the FIS draw count of every level
-  std::string method = "auto";  // auto | fis | quadrature
+// How one level is integrated: level 0 by the footprint filter, the others by FIS or quadrature.
+enum class LevelMethod { Footprint, Fis, Quadrature };
+template <>
+struct EnumNames<LevelMethod> {
+  static constexpr std::array<EnumEntry<LevelMethod>, 3> entries{
+      {{LevelMethod::Footprint, "footprint"}, {LevelMethod::Fis, "fis"}, {LevelMethod::Quadrature, "quadrature"}}};
 };
 
 struct BrightSplitSummary {
@@ -26,7 +28,7 @@ struct BrightSplitSummary {
 struct LevelPlan {
   int level = 0, face_size = 0;
   double roughness = 0, alpha = 0;
-  std::string method;      // footprint | fis | quadrature
+  LevelMethod method = LevelMethod::Footprint;
   int samples = 0;         // fis: draws per texel (before dropping those below the horizon)
   int quadrature_face_size = 0;  // quadrature: the pyramid level's face size
   double lod_bias = 0;     // FIS source lod bias (0 measured best: bench/specular_sweep.cpp)

@@ -59,13 +59,21 @@ json readJson(const fs::path& p) {
   }
 }
 
+// A closed choice read back from the manifest (host/settings_enums.h); an unknown name is not envbake's.
+template <NamedEnum E>
+E manifestChoice(const json& j, const char* key, const std::string& fallback) {
+  const std::string v = j.value(key, fallback);
+  if (const std::optional<E> e = parseName<E>(v)) return *e;
+  throw VerifyError(std::string("manifest: ") + key + " '" + v + "' is not a name envbake writes");
+}
+
 Rgb rgbOf(const json& a) { return {a.at(0).get<float>(), a.at(1).get<float>(), a.at(2).get<float>()}; }
 
 ProceduralSpec proceduralFromJson(const json& j) {
   ProceduralSpec p;
-  p.kind = j.at("procedural").get<std::string>();
+  p.kind = manifestChoice<ProceduralKind>(j, "procedural", "");
   p.width = j.at("width").get<int>();
-  if (p.kind == "sky") {
+  if (p.kind == ProceduralKind::Sky) {
     p.zenith = rgbOf(j.at("zenith"));
     p.horizon = rgbOf(j.at("horizon"));
     p.ground = rgbOf(j.at("ground"));
@@ -75,7 +83,7 @@ ProceduralSpec proceduralFromJson(const json& j) {
     p.sun_diameter_deg = j.at("sun_diameter_deg").get<double>();
   } else {
     p.value = rgbOf(j.at("value"));
-    if (p.kind == "point") {
+    if (p.kind == ProceduralKind::Point) {
       p.background = rgbOf(j.at("background"));
       p.elevation_deg = j.at("elevation_deg").get<double>();
       p.azimuth_deg = j.at("azimuth_deg").get<double>();
@@ -98,11 +106,13 @@ std::string pct(double v) {
 
 // The files of one product level in one format: six faces, a strip, or a lat-long.
 struct FileGroup {
-  std::string format, layout, pixel;
+  ImageFormat format = ImageFormat::Exr;
+  OutputLayout layout = OutputLayout::Faces;
+  std::string pixel;
   std::vector<json> entries;
   std::string label() const {
     std::string p = entries.front().value("path", "");
-    if (layout == "faces" && entries.size() > 1) {
+    if (layout == OutputLayout::Faces && entries.size() > 1) {
       const std::string suffix = std::string(faceFileSuffix(0));
       const size_t at = p.rfind(suffix + ".");
       if (at != std::string::npos) p = p.substr(0, at) + "{face}" + p.substr(at + suffix.size());
@@ -117,14 +127,15 @@ std::vector<FileGroup> groupsOf(const json& files, const std::string& product, i
   for (const json& f : files) {
     if (f.value("product", "") != product) continue;
     if (level >= 0 && f.value("level", -1) != level) continue;
-    const std::string fmt = f.value("format", "");
-    if (fmt != "exr" && fmt != "hdr" && fmt != "png") continue;  // e.g. sh9.txt
-    const std::string layout = f.contains("face") ? "faces" : f.value("layout", "");
-    const std::string key = f.value("format", "") + "|" + layout + "|" + f.value("pixel", "") + "|" +
+    const std::optional<ImageFormat> fmt = parseName<ImageFormat>(f.value("format", ""));
+    if (!fmt) continue;  // e.g. sh9.txt
+    std::optional<OutputLayout> layout = parseName<OutputLayout>(f.value("layout", ""));
+    if (f.contains("face") || !layout) layout = OutputLayout::Faces;
+    const std::string key = f.value("format", "") + "|" + name(*layout) + "|" + f.value("pixel", "") + "|" +
                             f.value("preset", "") + "|" + std::to_string(f.value("range", 0.0));
     if (!groups.count(key)) {
       order.push_back(key);
-      groups[key] = FileGroup{f.value("format", ""), layout, f.value("pixel", ""), {}};
+      groups[key] = FileGroup{*fmt, *layout, f.value("pixel", ""), {}};
     }
     groups[key].entries.push_back(f);
   }
@@ -143,17 +154,17 @@ struct ReadCube {
 };
 ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
   ReadCube r;
-  if (g.layout == "equirect") {
+  if (g.layout == OutputLayout::Equirect) {
     const ImagePixels p = readImagePixels((dir / g.entries.front().value("path", "")).string());
     r.nonfinite = countNonfinite(p.f);
     r.comparable = false;
     return r;
   }
-  if (g.layout == "strip") {
+  if (g.layout == OutputLayout::Strip) {
     const std::string path = (dir / g.entries.front().value("path", "")).string();
     const ImagePixels raw = readImagePixels(path);
     r.nonfinite = countNonfinite(raw.f);
-    LoadedMap m = loadMap(path, LoadOptions{"strip", 1.0});
+    LoadedMap m = loadMap(path, LoadOptions{InputLayout::Strip, 1.0});
     r.cube = std::move(m.cube);
     if (r.cube.size != n) throw std::runtime_error(path + ": face size " + std::to_string(r.cube.size) + ", manifest says " + std::to_string(n));
     return r;
@@ -168,11 +179,11 @@ ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
     const std::string path = (dir / e.value("path", "")).string();
     if (fi < 0) throw std::runtime_error(path + ": face '" + face + "' is not one of +X .. -Z");
     std::vector<float> rgb(size_t(n) * n * 3);
-    if (g.format == "png") {
+    if (g.format == ImageFormat::Png) {
       const ImagePixels p = readImagePixels(path, OIIO::TypeDesc::UINT8);
       if (p.width != n || p.height != n || p.channels != 4)
         throw std::runtime_error(path + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " RGBA");
-      r.preset = ldrCustomPreset(e.value("encoding", "rgbm"), e.value("range", 1.0), e.value("gamma", 1.0));
+      r.preset = ldrCustomPreset(manifestChoice<LdrEncoding>(e, "encoding", "rgbm"), e.value("range", 1.0), e.value("gamma", 1.0));
       r.ldr = true;
       decodeLdr(p.bytes.data(), size_t(n) * n, r.preset, rgb.data());
     } else {
@@ -209,7 +220,7 @@ std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, con
       const double y = luminance(t[k][0], t[k][1], t[k][2]), yd = luminance(dec[k * 3], dec[k * 3 + 1], dec[k * 3 + 2]);
       se += (yd - y) * (yd - y), sy += y;
     }
-  } else if (g.pixel == "half") {
+  } else if (g.format == ImageFormat::Exr && parseName<ExrPixel>(g.pixel) == ExrPixel::Half) {
     for (auto& c : t) {
       for (double& x : c) x = std::min(x, double(kHalfMax));
       const double yc = luminance(c[0], c[1], c[2]);
@@ -217,7 +228,7 @@ std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, con
                                   float(Imath::half(float(c[2]))));
       se += (yh - yc) * (yh - yc), sy += yc;
     }
-  } else if (g.pixel == "rgbe") {
+  } else if (g.format == ImageFormat::Hdr) {  // RGBE
     for (const auto& c : t) {
       float v[3] = {float(c[0]), float(c[1]), float(c[2])};
       rgbeRound(v);
@@ -504,7 +515,7 @@ VerifyReport verifyBake(const std::string& jobDir, const VerifyOptions& opt,
       return report;
     }
     cx.say("input: loading " + path);
-    LoadedMap lm = loadMap(path, LoadOptions{in.value("layout", "auto"), in.value("scale", 1.0)});
+    LoadedMap lm = loadMap(path, LoadOptions{manifestChoice<InputLayout>(in, "layout", "auto"), in.value("scale", 1.0)});
     cx.img = std::move(lm.image);
     cx.native = std::move(lm.cube);
   }

@@ -29,7 +29,7 @@ TEST(ExrWriter, HalfClampsAboveTheHalfMaximumAndCounts) {
   fs::create_directories(dir);
   std::vector<float> rgb = {1e6f, 65504.0f, 70000.0f, 0.5f, 0.0f, 1.0f};  // 2 x 1 texels
   const std::string path = (dir / "half.exr").string();
-  const ExrWriteResult r = writeExrRgb(path, 2, 1, rgb.data(), {"half", "zip"});
+  const ExrWriteResult r = writeExrRgb(path, 2, 1, rgb.data(), {ExrPixel::Half, ExrCompression::Zip});
   EXPECT_EQ(r.clamped_values, 2u);
   std::string type;
   const auto back = readBack(path, &type);
@@ -48,7 +48,7 @@ TEST(ExrWriter, HalfClampsAboveTheHalfMaximumAndCounts) {
 TEST(ExrWriter, FloatKeepsLargeValues) {
   const std::string path = (fs::temp_directory_path() / "envbake_exr_float.exr").string();
   std::vector<float> rgb = {1e6f, 2e7f, 3.0f};
-  const ExrWriteResult r = writeExrRgb(path, 1, 1, rgb.data(), {"float", "piz"});
+  const ExrWriteResult r = writeExrRgb(path, 1, 1, rgb.data(), {ExrPixel::Float, ExrCompression::Piz});
   EXPECT_EQ(r.clamped_values, 0u);
   const auto back = readBack(path);
   EXPECT_EQ(back[0], 1e6f);

@@ -82,7 +82,7 @@ TEST(InputLayouts, EveryLayoutMatchesTheEquirectItWasMadeFrom) {
     const double e = relRmse(back, direct), self = relRmse(made, direct);
     std::printf("[ measured ] layout %s (%dx%d, read as %s): level 0 relRMSE %.3f%% against the equirect's "
                 "(the reference cube itself: %.3f%%)\n",
-                cubeLayoutName(layout).c_str(), w, h, m.layout.c_str(), 100 * e, 100 * self);
+                cubeLayoutName(layout).c_str(), w, h, envbake::name(m.layout), 100 * e, 100 * self);
     EXPECT_LE(e, 0.003) << cubeLayoutName(layout);
   }
   // Six files by a {face} pattern, in posx/negx naming.
@@ -90,7 +90,7 @@ TEST(InputLayouts, EveryLayoutMatchesTheEquirectItWasMadeFrom) {
   for (int f = 0; f < 6; ++f)
     writeFloatExr((d / (std::string("sky_") + names[f] + ".exr")).string(), n, n, made.at(f, 0, 0));
   const LoadedMap m = loadMap((d / "sky_{face}.exr").string());
-  EXPECT_EQ(m.layout, "faces");
+  EXPECT_EQ(m.layout, InputLayout::Faces);
   const double e = relRmse(level0(m, n), direct);
   std::printf("[ measured ] layout faces (posx...negz): level 0 relRMSE %.3f%%\n", 100 * e);
   // Through the equirect the pipeline would otherwise use (four times the face size wide): what native reading saves.
@@ -159,7 +159,7 @@ TEST(InputLayouts, OpenExrLatLongAndCubeFilesOfOneSceneBakeAlike) {
     file.writePixels(6 * sof);
   }
   const LoadedMap a = loadMap(latlong), b = loadMap(cubePath);
-  EXPECT_EQ(b.envmap, "cube");
+  EXPECT_EQ(b.envmap, ExrEnvmap::Cube);
   const int n = 32;
   const CubeMap ca = level0(a, n), cb = level0(b, n);
   // The sun's few texels dominate a plain relRMSE, and the cube file made here by point sampling the lat-long (and

@@ -17,7 +17,7 @@ using namespace envbake::test;
 namespace {
 IrradianceResult bakeAndReport(const EquirectImage& img, const char* label, double* cubeErr) {
   IrradianceSettings s;
-  s.sh_window = "auto";
+  s.sh_window = ShWindow::Auto;
   const IrradianceResult r = bakeIrradiance(runtime(), img, s);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<double> ref = reference::irradianceCube(reference::sourceTexels(img), r.cube.size);

@@ -29,8 +29,8 @@ TEST(JobSchema, DefaultsOfAMinimalJob) {
   EXPECT_TRUE(j.specular && j.irradiance && j.dfg);
   EXPECT_FALSE(j.cdf);
   ASSERT_EQ(j.formats.size(), 1u);
-  EXPECT_EQ(j.formats[0].exr.pixel, "half");
-  EXPECT_EQ(j.formats[0].exr.compression, "zip");
+  EXPECT_EQ(j.formats[0].exr.pixel, ExrPixel::Half);
+  EXPECT_EQ(j.formats[0].exr.compression, ExrCompression::Zip);
   EXPECT_EQ(p.file.device, "auto");
   EXPECT_EQ(fs::path(p.file.output_dir).filename(), "out");
 }

@@ -472,40 +472,41 @@ fs::path testDir(const std::string& name) {
 // ---------------------------------------------------------------------------------------------------------------
 
 TEST(LdrEncoding, PresetsMatchTheirSources) {
-  EXPECT_EQ(ldrPresetNames().size(), refPresets().size());
-  for (const auto& name : ldrPresetNames()) {
-    const LdrPreset p = ldrPreset(name);
+  EXPECT_EQ(ldrNamedPresets().size(), refPresets().size());
+  for (const PngPreset id : ldrNamedPresets()) {
+    const std::string name = envbake::name(id);
+    const LdrPreset p = ldrPreset(id);
     const RefPreset& r = refPresets().at(name);
     EXPECT_EQ(p.name, name);
-    EXPECT_EQ(p.encoding, r.rgbd ? "rgbd" : "rgbm") << name;
+    EXPECT_EQ(p.encoding, r.rgbd ? LdrEncoding::Rgbd : LdrEncoding::Rgbm) << name;
     EXPECT_EQ(p.range, r.range) << name;
     EXPECT_EQ(p.gamma, r.gamma) << name;
     EXPECT_EQ(p.m_floor, r.m_floor) << name;
   }
-  EXPECT_EQ(ldrDecodeFormula(ldrPreset("karis")), "linear = (C.rgb * C.a * 6)^2.2, C = byte/255");
-  EXPECT_EQ(ldrDecodeFormula(ldrPreset("three")), "linear = C.rgb * C.a * 7, C = byte/255");
-  EXPECT_EQ(ldrDecodeFormula(ldrPreset("three16")), "linear = C.rgb * C.a * 16, C = byte/255");
-  EXPECT_EQ(ldrDecodeFormula(ldrPreset("playcanvas")), "linear = (C.rgb * C.a * 8)^2, C = byte/255");
-  EXPECT_EQ(ldrDecodeFormula(ldrPreset("filament")), "linear = (C.rgb * C.a * 16)^2, C = byte/255");
-  EXPECT_EQ(ldrDecodeFormula(ldrPreset("babylon")), "linear = C.rgb^2.2 / C.a, C = byte/255");
-  EXPECT_EQ(ldrDecodeFormula(ldrCustomPreset("rgbd", 64, 1)), "linear = C.rgb * (64/255) / C.a, C = byte/255");
-  EXPECT_NEAR(ldrTop(ldrPreset("karis")), 51.5, 0.05);  // Karis: "a linear range of 51.5"
-  EXPECT_EQ(ldrTop(ldrPreset("babylon")), 255.0);
-  EXPECT_EQ(ldrPrecisionFloor(ldrPreset("filament")), 1.0);  // (16 * 1/16)^2
-  EXPECT_EQ(ldrPrecisionFloor(ldrPreset("babylon")), 1.0);   // 255 / 255
+  EXPECT_EQ(ldrDecodeFormula(ldrPreset(PngPreset::Karis)), "linear = (C.rgb * C.a * 6)^2.2, C = byte/255");
+  EXPECT_EQ(ldrDecodeFormula(ldrPreset(PngPreset::Three)), "linear = C.rgb * C.a * 7, C = byte/255");
+  EXPECT_EQ(ldrDecodeFormula(ldrPreset(PngPreset::Three16)), "linear = C.rgb * C.a * 16, C = byte/255");
+  EXPECT_EQ(ldrDecodeFormula(ldrPreset(PngPreset::PlayCanvas)), "linear = (C.rgb * C.a * 8)^2, C = byte/255");
+  EXPECT_EQ(ldrDecodeFormula(ldrPreset(PngPreset::Filament)), "linear = (C.rgb * C.a * 16)^2, C = byte/255");
+  EXPECT_EQ(ldrDecodeFormula(ldrPreset(PngPreset::Babylon)), "linear = C.rgb^2.2 / C.a, C = byte/255");
+  EXPECT_EQ(ldrDecodeFormula(ldrCustomPreset(LdrEncoding::Rgbd, 64, 1)), "linear = C.rgb * (64/255) / C.a, C = byte/255");
+  EXPECT_NEAR(ldrTop(ldrPreset(PngPreset::Karis)), 51.5, 0.05);  // Karis: "a linear range of 51.5"
+  EXPECT_EQ(ldrTop(ldrPreset(PngPreset::Babylon)), 255.0);
+  EXPECT_EQ(ldrPrecisionFloor(ldrPreset(PngPreset::Filament)), 1.0);  // (16 * 1/16)^2
+  EXPECT_EQ(ldrPrecisionFloor(ldrPreset(PngPreset::Babylon)), 1.0);   // 255 / 255
 
   try {
-    ldrPreset("unreal");
-    ADD_FAILURE() << "unknown preset accepted";
+    ldrPreset(PngPreset::Custom);
+    ADD_FAILURE() << "custom accepted as a named preset";
   } catch (const std::runtime_error& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("unreal"), std::string::npos) << msg;
-    for (const auto& name : ldrPresetNames()) EXPECT_NE(msg.find(name), std::string::npos) << msg;
+    EXPECT_NE(msg.find("custom"), std::string::npos) << msg;
+    for (const PngPreset id : ldrNamedPresets()) EXPECT_NE(msg.find(envbake::name(id)), std::string::npos) << msg;
   }
-  EXPECT_THROW(ldrCustomPreset("rgbe", 8, 1), std::runtime_error);
-  EXPECT_THROW(ldrCustomPreset("rgbm", 0, 1), std::runtime_error);
-  EXPECT_THROW(ldrCustomPreset("rgbm", 8, 0), std::runtime_error);
-  EXPECT_THROW(ldrCustomPreset("rgbd", std::nan(""), 1), std::runtime_error);
+  EXPECT_THROW(ldrPreset(PngPreset::ByEncoding), std::runtime_error);
+  EXPECT_THROW(ldrCustomPreset(LdrEncoding::Rgbm, 0, 1), std::runtime_error);
+  EXPECT_THROW(ldrCustomPreset(LdrEncoding::Rgbm, 8, 0), std::runtime_error);
+  EXPECT_THROW(ldrCustomPreset(LdrEncoding::Rgbd, std::nan(""), 1), std::runtime_error);
 }
 
 TEST(LdrEncoding, AutoRangeIsThePowerOfTwoAboveTheMaximumUpToTheCap) {
@@ -521,29 +522,29 @@ TEST(LdrEncoding, AutoRangeIsThePowerOfTwoAboveTheMaximumUpToTheCap) {
   EXPECT_THROW(autoRange(-1, 64), std::runtime_error);
   EXPECT_THROW(autoRange(2, 0.5), std::runtime_error);
   // The range applies after the inverse gamma for RGBM and to linear values for RGBD.
-  EXPECT_NEAR(ldrRangeNeeded(ldrPreset("karis"), 51.5), 6.0, 0.01);
-  EXPECT_EQ(autoRange(ldrRangeNeeded(ldrPreset("karis"), 51.5), 64), 8);
-  EXPECT_EQ(ldrRangeNeeded(ldrPreset("playcanvas"), 100), 10);
-  EXPECT_EQ(ldrRangeNeeded(ldrPreset("babylon"), 100), 100);
+  EXPECT_NEAR(ldrRangeNeeded(ldrPreset(PngPreset::Karis), 51.5), 6.0, 0.01);
+  EXPECT_EQ(autoRange(ldrRangeNeeded(ldrPreset(PngPreset::Karis), 51.5), 64), 8);
+  EXPECT_EQ(ldrRangeNeeded(ldrPreset(PngPreset::PlayCanvas), 100), 10);
+  EXPECT_EQ(ldrRangeNeeded(ldrPreset(PngPreset::Babylon), 100), 100);
 }
 
 TEST(LdrEncoding, RefusesNonFiniteAndNegativeInput) {
   std::vector<float> rgb = {1, 1, 1, 0.5f, std::nanf(""), 0};
   try {
-    encodeLdr(rgb.data(), 2, ldrPreset("three"));
+    encodeLdr(rgb.data(), 2, ldrPreset(PngPreset::Three));
     ADD_FAILURE() << "NaN accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("texel 1"), std::string::npos) << e.what();
   }
   rgb[4] = -1;
-  EXPECT_THROW(encodeLdr(rgb.data(), 2, ldrPreset("babylon")), std::runtime_error);
+  EXPECT_THROW(encodeLdr(rgb.data(), 2, ldrPreset(PngPreset::Babylon)), std::runtime_error);
 }
 
 TEST(LdrEncoding, SyntheticRoundTripsPerPreset) {
   std::vector<std::pair<LdrPreset, RefPreset>> cases;
-  for (const auto& name : ldrPresetNames()) cases.push_back({ldrPreset(name), refPresets().at(name)});
-  cases.push_back({ldrCustomPreset("rgbm", 32, 2.2), refCustom(false, 32, 2.2)});
-  cases.push_back({ldrCustomPreset("rgbd", 64, 1), refCustom(true, 64, 1)});
+  for (const PngPreset id : ldrNamedPresets()) cases.push_back({ldrPreset(id), refPresets().at(envbake::name(id))});
+  cases.push_back({ldrCustomPreset(LdrEncoding::Rgbm, 32, 2.2), refCustom(false, 32, 2.2)});
+  cases.push_back({ldrCustomPreset(LdrEncoding::Rgbd, 64, 1), refCustom(true, 64, 1)});
   for (const auto& [p, ref] : cases) {
     const double top = refTop(ref);
     const size_t n = 1 << 16;
@@ -567,8 +568,9 @@ TEST(LdrEncoding, SyntheticRoundTripsPerPreset) {
 TEST(LdrEncoding, RealMapRoundTripsPerPreset) {
   const LoadedMap m = loadMap(test::dataMap("potsdamer_platz_512.hdr"));
   const size_t n = m.image.texels();
-  for (const auto& name : ldrPresetNames()) {
-    const LdrPreset p = ldrPreset(name);
+  for (const PngPreset id : ldrNamedPresets()) {
+    const std::string name = envbake::name(id);
+    const LdrPreset p = ldrPreset(id);
     const RefPreset& ref = refPresets().at(name);
     size_t above = 0;
     for (size_t t = 0; t < n; ++t) {
@@ -631,8 +633,9 @@ TEST(LdrEncoding, PngKeepsEveryByteIncludingSmallAlpha) {
 TEST(LdrEncoding, RealMapRgbmThroughPngDecodesAsEncoded) {
   const fs::path dir = testDir("envbake_ldr_png_map_test");
   const LoadedMap m = loadMap(test::dataMap("potsdamer_platz_512.hdr"));
-  for (const std::string name : {"karis", "babylon"}) {
-    const LdrPreset p = ldrPreset(name);
+  for (const PngPreset id : {PngPreset::Karis, PngPreset::Babylon}) {
+    const std::string name = envbake::name(id);
+    const LdrPreset p = ldrPreset(id);
     const LdrEncoded e = encodeLdr(m.image.rgb.data(), m.image.texels(), p);
     const std::string path = (dir / (name + ".png")).string();
     writePngRgba8(path, m.image.width, m.image.height, e.rgba.data());

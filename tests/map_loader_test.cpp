@@ -55,7 +55,7 @@ TEST(MapLoader, ReadsRadianceAndTiledHalfExrWithEnvmap) {
   const LoadedMap exr = loadMap(test::dataMap("KernerEnvLatLong_512.exr"));  // half, tiled, mip-mapped, RGBA
   EXPECT_EQ(exr.image.width, 512);
   EXPECT_EQ(exr.channels, 4);
-  EXPECT_EQ(exr.envmap, "latlong");
+  EXPECT_EQ(exr.envmap, ExrEnvmap::Latlong);
   EXPECT_EQ(exr.image.yaw_deg, -90.0);  // OpenEXR latlong: +Z at the centre column
   const MapStats s = computeStats(exr.image);
   EXPECT_NEAR(s.max_luminance, 1331, 1.0);
@@ -70,7 +70,7 @@ TEST(MapLoader, ReadsTheFullSizeOriginals) {
   EXPECT_EQ(hdr.image.height, 512);
   const LoadedMap exr = loadMap(kerner);
   EXPECT_EQ(exr.image.width, 1024);
-  EXPECT_EQ(exr.envmap, "latlong");
+  EXPECT_EQ(exr.envmap, ExrEnvmap::Latlong);
   EXPECT_EQ(exr.image.yaw_deg, -90.0);
   const MapStats s = computeStats(exr.image);
   EXPECT_NEAR(s.max_luminance, 1678, 1.0);
@@ -117,16 +117,18 @@ TEST(MapLoader, ErrorsNameTheFile) {
   }
   // StageEnvCube_64.exr (OpenEXR envmap=cube, 64 x 384) is read as a strip of 64^2 faces.
   const LoadedMap stage = loadMap(test::dataMap("StageEnvCube_64.exr"));
-  EXPECT_EQ(stage.layout, "strip");
+  EXPECT_EQ(stage.layout, InputLayout::Strip);
   EXPECT_EQ(stage.cube_face_size, 64);
-  EXPECT_EQ(stage.envmap, "cube");
+  EXPECT_EQ(stage.envmap, ExrEnvmap::Cube);
 }
 
 TEST(MapLoader, GuessesLayouts) {
-  EXPECT_EQ(guessLayout(1000, 500, ""), "equirect");
-  EXPECT_EQ(guessLayout(400, 300, ""), "cross");
-  EXPECT_EQ(guessLayout(300, 400, ""), "cross");
-  EXPECT_EQ(guessLayout(256, 1536, ""), "strip");
-  EXPECT_EQ(guessLayout(256, 1536, "cube"), "strip");
-  EXPECT_EQ(guessLayout(100, 77, ""), "unknown");
+  const ExrEnvmap none = ExrEnvmap::None;
+  EXPECT_EQ(guessLayout(1000, 500, none), InputLayout::Equirect);
+  EXPECT_EQ(guessLayout(400, 300, none), InputLayout::Cross);
+  EXPECT_EQ(guessLayout(300, 400, none), InputLayout::Cross);
+  EXPECT_EQ(guessLayout(256, 1536, none), InputLayout::Strip);
+  EXPECT_EQ(guessLayout(256, 1536, ExrEnvmap::Cube), InputLayout::Strip);
+  EXPECT_EQ(guessLayout(100, 77, none), std::nullopt);
+  EXPECT_STREQ(layoutGuessName(guessLayout(100, 77, none)), "unknown");
 }

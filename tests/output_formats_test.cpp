@@ -75,7 +75,7 @@ TEST(OutputFormats, EveryFormatAndLayoutDecodesToTheFloatFaces) {
   const json& strip = byPath.at("specular/m1_cube.exr");
   EXPECT_EQ(strip["height"], 6 * 8);
   const LoadedMap back = loadMap((d / "o" / "specular" / "m1_cube.exr").string());
-  EXPECT_EQ(back.envmap, "cube");
+  EXPECT_EQ(back.envmap, ExrEnvmap::Cube);
   ASSERT_EQ(back.cube.size, 8);
   double worst = 0;
   for (int f = 0; f < 6; ++f)

@@ -62,7 +62,7 @@ TEST(Procedural, ConstantIsTheValueEverywhere) {
 
 TEST(Procedural, PointIsOneTexel) {
   ProceduralSpec s;
-  s.kind = "point";
+  s.kind = ProceduralKind::Point;
   s.width = 64;
   s.value = {1e5f, 1e5f, 1e5f};
   s.elevation_deg = 0;

@@ -58,7 +58,7 @@ Measured measure(const EquirectImage& img, int n, const char* label) {
 
 ProceduralSpec sunSky(double diameterDeg, float radiance) {
   ProceduralSpec s;
-  s.kind = "sky";
+  s.kind = ProceduralKind::Sky;
   s.width = 256;
   s.sun_diameter_deg = diameterDeg;
   s.sun_radiance = {radiance, radiance, radiance};
@@ -146,7 +146,7 @@ TEST(Resample, OneBrightTexelAtThePoleOnAFaceEdgeAndAtACubeCorner) {
   const std::pair<double, double> where[] = {{90, 0}, {0, 45}, {35.26439, 45}, {0, 180}, {-90, 0}};
   for (auto [elevation, azimuth] : where) {
     ProceduralSpec s;
-    s.kind = "point";
+    s.kind = ProceduralKind::Point;
     s.width = 512;
     s.value = {1e6f, 1e6f, 1e6f};
     s.background = {0.1f, 0.1f, 0.1f};

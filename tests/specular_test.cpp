@@ -62,8 +62,8 @@ void checkAgainstReference(const std::string& name, int factor, int cube, const 
     const LevelError e = compareLevel(lv, src);
     std::printf("[ measured ]   level %zu n %d alpha %.4f %s (%d): relRMSE %.3f%%, worst %.2f%%, worst edge %.2f%%, "
                 "estimate %.3f%%, %.1f ms\n",
-                k, lv.cube.size, lv.plan.alpha, lv.plan.method.c_str(),
-                lv.plan.method == "fis" ? lv.plan.samples : lv.plan.quadrature_face_size, 100 * e.rel_rmse,
+                k, lv.cube.size, lv.plan.alpha, envbake::name(lv.plan.method),
+                lv.plan.method == LevelMethod::Fis ? lv.plan.samples : lv.plan.quadrature_face_size, 100 * e.rel_rmse,
                 100 * e.worst, 100 * e.worst_edge, 100 * lv.plan.estimated_error, lv.kernel_ms);
     EXPECT_LE(e.rel_rmse, 0.02) << name << " level " << k;
     EXPECT_LE(e.worst, 0.10) << name << " level " << k;
@@ -74,7 +74,7 @@ void checkAgainstReference(const std::string& name, int factor, int cube, const 
 
 TEST(Specular, FurnaceEveryLevelEveryMethod) {
   const EquirectImage img = constantMap(128, {0.25f, 0.5f, 1.0f});
-  for (const char* method : {"auto", "fis", "quadrature"}) {
+  for (const SpecularMethod method : {SpecularMethod::Auto, SpecularMethod::Fis, SpecularMethod::Quadrature}) {
     SpecularSettings s;
     s.method = method;
     const SpecularChain c = bakeSpecularChain(runtime(), img, 32, s);
@@ -85,8 +85,8 @@ TEST(Specular, FurnaceEveryLevelEveryMethod) {
         const double want = t % 3 == 0 ? 0.25 : t % 3 == 1 ? 0.5 : 1.0;
         worst = std::max(worst, std::fabs(lv.cube.rgb[t] / want - 1.0));
       }
-    std::printf("[ measured ] furnace, method %s: worst relative error %.2e\n", method, worst);
-    EXPECT_LE(worst, 1e-4) << method;
+    std::printf("[ measured ] furnace, method %s: worst relative error %.2e\n", envbake::name(method), worst);
+    EXPECT_LE(worst, 1e-4) << envbake::name(method);
   }
 }
 
@@ -99,7 +99,7 @@ TEST(Specular, ForestExrAgainstReference) { checkAgainstReference("blender_world
 TEST(Specular, LatlongExrAgainstReference) { checkAgainstReference("KernerEnvLatLong_512.exr", 2, 64); }
 
 TEST(Specular, ForcedMethodsAgainstReferenceOnTheSunMap) {
-  for (const char* method : {"fis", "quadrature"}) {
+  for (const SpecularMethod method : {SpecularMethod::Fis, SpecularMethod::Quadrature}) {
     SpecularSettings s;
     s.method = method;
     checkAgainstReference("pedestrian_overpass_512.hdr", 4, 32, s);
@@ -121,7 +121,7 @@ TEST(Specular, FullResolutionSunMapSubset) {
     const auto truth = reference::prefilteredTexels(src, lv.cube.size, lv.plan.alpha, ids);
     const reference::TexelErrors e = reference::compareTexels(lv.cube, ids, truth);
     std::printf("[ measured ] full-resolution sun map level %zu n %d %s: relRMSE %.3f%%, worst %.2f%% over %zu texels\n",
-                k, lv.cube.size, lv.plan.method.c_str(), 100 * e.rel_rmse, 100 * e.max_rel_error, ids.size());
+                k, lv.cube.size, envbake::name(lv.plan.method), 100 * e.rel_rmse, 100 * e.max_rel_error, ids.size());
     EXPECT_LE(e.rel_rmse, 0.02) << k;
     EXPECT_LE(e.max_rel_error, 0.10) << k;
   }
@@ -131,7 +131,7 @@ TEST(Specular, StableAtTheEdgesOfItsRange) {
   const EquirectImage sun = downsize(loadMap(dataMap("pedestrian_overpass_512.hdr")).image, 8);
   EquirectImage black = sun;
   std::fill(black.rgb.begin(), black.rgb.end(), 0.0f);
-  for (const char* method : {"auto", "fis", "quadrature"}) {
+  for (const SpecularMethod method : {SpecularMethod::Auto, SpecularMethod::Fis, SpecularMethod::Quadrature}) {
     for (int cube : {1, 2, 4}) {
       for (int levels : {1, 2, 3}) {
         SpecularSettings s;
@@ -144,7 +144,7 @@ TEST(Specular, StableAtTheEdgesOfItsRange) {
         EXPECT_DOUBLE_EQ(c.levels.back().plan.roughness, levels > 1 ? 1.0 : 0.0);
         const SpecularChain b = bakeSpecularChain(runtime(), black, cube, s);
         for (const SpecularLevel& lv : b.levels)
-          for (float v : lv.cube.rgb) ASSERT_EQ(v, 0.0f) << method << " black map level " << lv.plan.level;
+          for (float v : lv.cube.rgb) ASSERT_EQ(v, 0.0f) << envbake::name(method) << " black map level " << lv.plan.level;
       }
     }
   }

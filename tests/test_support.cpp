@@ -71,7 +71,7 @@ EquirectImage downsize(const EquirectImage& img, int f) { return boxDownsize(img
 
 EquirectImage constantMap(int width, const Rgb& value) {
   ProceduralSpec s;
-  s.kind = "constant";
+  s.kind = ProceduralKind::Constant;
   s.width = width;
   s.value = value;
   return generateProcedural(runtime(), s);
@@ -79,7 +79,7 @@ EquirectImage constantMap(int width, const Rgb& value) {
 
 EquirectImage pointMap(int width, float value, float background, double elevationDeg, double azimuthDeg) {
   ProceduralSpec s;
-  s.kind = "point";
+  s.kind = ProceduralKind::Point;
   s.width = width;
   s.value = {value, value, value};
   s.background = {background, background, background};

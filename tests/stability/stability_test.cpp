@@ -73,7 +73,7 @@ void writeExr(const fs::path& p, int w, int h, const std::vector<float>& rgb) {
 TEST(Stability, SunFrom1e2To1e6TimesTheSky) {
   for (double contrast : {1e2, 1e4, 1e6}) {
     ProceduralSpec s;
-    s.kind = "sky";
+    s.kind = ProceduralKind::Sky;
     s.width = 256;
     s.sun_diameter_deg = 1.0;
     s.sun_elevation_deg = 20;
@@ -86,7 +86,7 @@ TEST(Stability, SunFrom1e2To1e6TimesTheSky) {
       const std::vector<double> ref = reference::prefilteredLevel(src, c.levels[k].cube.size, c.levels[k].plan.alpha);
       const ErrorStats e = compareLuminance(c.levels[k].cube.rgb, ref, 0.01);
       std::printf("[ measured ] sun %.0e x sky, level %zu (%s): relRMSE %.3f%%, worst %.2f%%\n", contrast, k,
-                  c.levels[k].plan.method.c_str(), 100 * e.rel_rmse, 100 * e.max_rel_error);
+                  envbake::name(c.levels[k].plan.method), 100 * e.rel_rmse, 100 * e.max_rel_error);
       EXPECT_LE(e.rel_rmse, 0.02) << contrast << " " << k;
       EXPECT_LE(e.max_rel_error, 0.10) << contrast << " " << k;
     }
