@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   SpecularSettings s;
   s.levels = levels;
   const int count = levels > 0 ? levels : specularLevelCount(n0, s.min_face_size);
-  SpecularSource src = prepareSpecularSource(cl, img, n0, threshold, maxBrightTexels(n0));
+  SpecularSource src = prepareSpecularSource(cl, img, n0, threshold, maxBrightTexels());
   std::printf("map %s %dx%d cube %d levels %d threshold %.0f x mean: %zu bright texels, %.1f%% of the energy, "
               "remainder max/mean %.1f cv %.3f\n",
               argv[1], img.width, img.height, n0, count, threshold, src.bright.texels, 100 * src.bright.energy_fraction,
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     for (double bias : biases)
       for (int samples : fisCounts) {
         LevelPlan p = base;
-        p.method = "fis";
+        p.method = LevelMethod::Fis;
         p.samples = samples;
         p.lod_bias = bias;
         char label[32];
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
       if (double(np) * np * n * n * 36 > 4e9 || np < 2) continue;
       if (quick && (base.alpha * np < 1.5 || base.alpha * np > 6)) continue;
       LevelPlan p = base;
-      p.method = "quadrature";
+      p.method = LevelMethod::Quadrature;
       p.quadrature_face_size = np;
       measure(p, "quad", np);
     }

@@ -50,7 +50,7 @@ json sourceJson(const Job& job, const Environment& env) {
   json in{{"path", job.input.path}, {"sha256", inputContentHash(job.input)}};
   if (job.input.path.find("{face}") != std::string::npos) in["sha256_of"] = "the six face files' sha256s, +X..-Z";
   in["format"] = m.file_format;
-  in["layout"] = m.layout;
+  in["layout"] = name(m.layout);
   if (m.cube_face_size > 0) {
     in["cube_face_size"] = m.cube_face_size;
     in["cube_layout"] = m.cube_layout;
@@ -59,7 +59,7 @@ json sourceJson(const Job& job, const Environment& env) {
                          "read the cube's own texels unless it is turned";
   }
   if (job.input.scale != 1.0) in["scale"] = job.input.scale;
-  if (!m.envmap.empty()) in["envmap"] = m.envmap;
+  if (m.envmap != ExrEnvmap::None) in["envmap"] = name(m.envmap);
   return in;
 }
 

@@ -98,10 +98,10 @@ void buildAlias(const std::vector<double>& p, std::vector<float>& prob, std::vec
   for (uint32_t k : small) prob[k] = 1.0f;
 }
 
-// The device's part: the weights w_ij (mode 0 plain, 1 compensated, 2 uniform over the sphere), each row's CDF
+// The device's part: the weights w_ij (CdfWeighting: plain, compensated or uniform over the sphere), each row's CDF
 // (conditional, H x (W + 1)) and each row's sum. The vectors come sized.
 void runCdfKernels(ClRuntime& cl, const EquirectImage& grid, const std::vector<float>& rowSin, double meanLuminance,
-                   int mode, std::vector<float>& weights, std::vector<float>& conditional,
+                   CdfWeighting mode, std::vector<float>& weights, std::vector<float>& conditional,
                    std::vector<float>& rowSums) {
   const int W = grid.width, H = grid.height;
   clCall([&] {
@@ -118,7 +118,7 @@ void runCdfKernels(ClRuntime& cl, const EquirectImage& grid, const std::vector<f
     kw.setArg(arg++, cl_int(H));
     kw.setArg(arg++, sinBuf);
     kw.setArg(arg++, cl_float(meanLuminance));
-    kw.setArg(arg++, cl_int(mode));  // 0 plain, 1 compensated, 2 uniform over the sphere
+    kw.setArg(arg++, cl_int(mode));  // the kernel's mode: 0 plain, 1 compensated, 2 uniform
     kw.setArg(arg++, wBuf);
     cl.queue().enqueueNDRangeKernel(kw, cl::NullRange, cl::NDRange(size_t(W), size_t(H)));
     cl::Kernel kr(prog, "cdf_rows");
@@ -180,13 +180,13 @@ CdfTables buildCdfTables(ClRuntime& cl, const EquirectImage& grid, const CdfSett
   std::vector<float> weights(size_t(W) * H), rowSums(H);
   t.conditional.resize(size_t(H) * (W + 1));
   const Stopwatch kernelTime;
-  runCdfKernels(cl, grid, rowSin, t.mean_luminance, s.mis_compensation ? 1 : 0, weights, t.conditional, rowSums);
+  runCdfKernels(cl, grid, rowSin, t.mean_luminance, s.mis_compensation ? CdfWeighting::Compensated : CdfWeighting::Plain, weights, t.conditional, rowSums);
   double total = 0;
   for (float r : rowSums) total += r;
   if (!(total > 0)) {
     // No weight anywhere (a black map, or compensation removed everything): uniform over the sphere.
     t.uniform = true;
-    runCdfKernels(cl, grid, rowSin, t.mean_luminance, 2, weights, t.conditional, rowSums);
+    runCdfKernels(cl, grid, rowSin, t.mean_luminance, CdfWeighting::Uniform, weights, t.conditional, rowSums);
   }
   t.kernel_ms = kernelTime.ms();
 

@@ -89,7 +89,7 @@ void chartLevel(ClRuntime& cl, const Job& job, int k, const LevelPlan& base, con
   if (wants(opt, "fis"))
     for (int sm : opt.samples) {
       LevelPlan p = base;
-      p.method = "fis";
+      p.method = LevelMethod::Fis;
       p.samples = sm;
       add(p, "fis", sm);
     }
@@ -97,12 +97,12 @@ void chartLevel(ClRuntime& cl, const Job& job, int k, const LevelPlan& base, con
     for (int np : src.pyramid_sizes) {
       if (np < 4 || double(np) * np * n * n * 36 > 4e9) continue;
       LevelPlan p = base;
-      p.method = "quadrature";
+      p.method = LevelMethod::Quadrature;
       p.quadrature_face_size = np;
       add(p, "quadrature", 6 * np * np);
     }
   if (wants(opt, "auto"))
-    add(base, "auto", base.method == "fis" ? base.samples : 6 * base.quadrature_face_size * base.quadrature_face_size);
+    add(base, "auto", base.method == LevelMethod::Fis ? base.samples : 6 * base.quadrature_face_size * base.quadrature_face_size);
 }
 
 // The irradiance cube's point: the whole bakeIrradiance timed, measured against the reference irradiance cube.
@@ -148,7 +148,7 @@ ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<cons
     const SpecularSettings& s = job->specular_settings;
     const int count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
     const SpecularSource src =
-        prepareSpecularSource(cl, img, n0, brightThresholdOverMean(s), maxBrightTexels(n0), cube);
+        prepareSpecularSource(cl, img, n0, brightThresholdOverMean(), maxBrightTexels(), cube);
     const std::vector<LevelPlan> plans = planSpecularLevels(n0, count, src.pyramid_sizes.front(), src.bright, s);
     const reference::SourceTexels ref = cube ? reference::sourceTexels(*cube) : reference::sourceTexels(img);
     for (int k = 1; k < count; ++k) chartLevel(cl, *job, k, plans[k], src, ref, opt, result.rows, progress);

@@ -46,7 +46,7 @@ ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3
 bool irradianceCanShare(const SpecularSource& src) {
   const std::vector<int>& sizes = src.pyramid_sizes;
   return std::find(sizes.begin(), sizes.end(), kQuadratureFace) != sizes.end() &&
-         src.bright.threshold_over_mean == brightThresholdOverMean(SpecularSettings{});
+         src.bright.threshold_over_mean == brightThresholdOverMean();
 }
 
 IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const IrradianceSettings& s,
@@ -56,7 +56,7 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
   const int np = kQuadratureFace;
   std::optional<SpecularSource> own;
   if (!shared || !irradianceCanShare(*shared))
-    own = prepareSpecularSource(cl, img, np, brightThresholdOverMean(SpecularSettings{}), maxBrightTexels(np), native);
+    own = prepareSpecularSource(cl, img, np, brightThresholdOverMean(), maxBrightTexels(), native);
   const SpecularSource& src = own ? *own : *shared;
   res.shared_preparation = !own;
   LevelPlan p;
@@ -64,7 +64,7 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
   p.face_size = s.cube_size;
   p.roughness = 1.0;
   p.alpha = 1.0;
-  p.method = "quadrature";
+  p.method = LevelMethod::Quadrature;
   p.quadrature_face_size = np;
   p.why = "irradiance = GGX prefiltering at alpha 1 (the cosine lobe); quadrature over a 32^2-per-face level";
   res.plan = p;
@@ -76,9 +76,9 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
   res.irradiance = irradianceCoefficients(res.radiance);
   res.sh_error = compareSh9(res.irradiance, res.cube);
   res.sh_error_windowed = res.sh_error;
-  if (s.sh_window == "cutoff") {
+  if (s.sh_window == ShWindow::Cutoff) {
     res.window_cutoff = s.sh_window_cutoff;
-  } else if (s.sh_window == "auto" && res.sh_error.most_negative < 0) {
+  } else if (s.sh_window == ShWindow::Auto && res.sh_error.most_negative < 0) {
     // The largest cutoff whose reconstruction is nowhere negative; w = 1 leaves only the constant band.
     double lo = 1.0, hi = 1e4;
     for (int it = 0; it < 50; ++it) {

@@ -28,14 +28,14 @@ json errJson(const ShError& e) {
 }
 
 json windowJson(const IrradianceSettings& is, const IrradianceResult& ir) {
-  json window{{"mode", is.sh_window}};
+  json window{{"mode", name(is.sh_window)}};
   if (ir.window_cutoff > 0) {
     window["cutoff"] = ir.window_cutoff;
     window["band_factors"] = {ir.window[0], ir.window[1], ir.window[2]};
     window["error"] = errJson(ir.sh_error_windowed);
     window["definition"] = "Hann: band l scaled by (1 + cos(pi l / cutoff)) / 2, 0 for l >= cutoff; the "
                            "coefficients above are unwindowed";
-  } else if (is.sh_window == "auto") {
+  } else if (is.sh_window == ShWindow::Auto) {
     window["note"] = "not needed: the unwindowed reconstruction is nowhere negative";
   }
   return window;

@@ -25,6 +25,14 @@ double shortest(float v) {
 json rgbJson(const Rgb& c) { return json::array({shortest(c[0]), shortest(c[1]), shortest(c[2])}); }
 Rgb rgbOf(const json& a) { return {a.at(0).get<float>(), a.at(1).get<float>(), a.at(2).get<float>()}; }
 
+// A closed choice, by its name (host/settings_enums.h); a name envbake does not write is an error.
+template <NamedEnum E>
+E choice(const json& j, const char* key, const char* fallback) {
+  const std::string v = j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : fallback;
+  if (const std::optional<E> e = parseName<E>(v)) return *e;
+  throw ManifestError(std::string(key) + " '" + v + "' is not a name envbake writes");
+}
+
 std::string text(const json& j, const char* key) { return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : ""; }
 
 ManifestSpecular specularOf(const json& s) {
@@ -72,7 +80,7 @@ ManifestInput inputOf(const json& in) {
   if (in.contains("procedural") && in["procedural"].is_object()) r.procedural = proceduralFromJson(in["procedural"]);
   r.sha256 = text(in, "sha256");
   r.spec_sha256 = text(in, "spec_sha256");
-  r.layout = in.value("layout", "auto");
+  r.layout = choice<InputLayout>(in, "layout", "auto");
   r.scale = in.value("scale", 1.0);
   if (in.contains("yaw_deg")) r.rotation_deg = in["yaw_deg"].value("rotation_deg", 0.0);
   return r;
@@ -81,8 +89,8 @@ ManifestInput inputOf(const json& in) {
 }  // namespace
 
 json proceduralJson(const ProceduralSpec& p) {
-  json j{{"procedural", p.kind}, {"width", p.width}};
-  if (p.kind == "sky") {
+  json j{{"procedural", name(p.kind)}, {"width", p.width}};
+  if (p.kind == ProceduralKind::Sky) {
     j["zenith"] = rgbJson(p.zenith);
     j["horizon"] = rgbJson(p.horizon);
     j["ground"] = rgbJson(p.ground);
@@ -90,7 +98,7 @@ json proceduralJson(const ProceduralSpec& p) {
     j["sun_elevation_deg"] = p.sun_elevation_deg;
     j["sun_azimuth_deg"] = p.sun_azimuth_deg;
     j["sun_diameter_deg"] = p.sun_diameter_deg;
-  } else if (p.kind == "constant") {
+  } else if (p.kind == ProceduralKind::Constant) {
     j["value"] = rgbJson(p.value);
   } else {
     j["value"] = rgbJson(p.value);
@@ -103,9 +111,9 @@ json proceduralJson(const ProceduralSpec& p) {
 
 ProceduralSpec proceduralFromJson(const json& j) {
   ProceduralSpec p;
-  p.kind = j.at("procedural").get<std::string>();
+  p.kind = choice<ProceduralKind>(j, "procedural", "");
   p.width = j.at("width").get<int>();
-  if (p.kind == "sky") {
+  if (p.kind == ProceduralKind::Sky) {
     p.zenith = rgbOf(j.at("zenith"));
     p.horizon = rgbOf(j.at("horizon"));
     p.ground = rgbOf(j.at("ground"));
@@ -115,7 +123,7 @@ ProceduralSpec proceduralFromJson(const json& j) {
     p.sun_diameter_deg = j.at("sun_diameter_deg").get<double>();
   } else {
     p.value = rgbOf(j.at("value"));
-    if (p.kind == "point") {
+    if (p.kind == ProceduralKind::Point) {
       p.background = rgbOf(j.at("background"));
       p.elevation_deg = j.at("elevation_deg").get<double>();
       p.azimuth_deg = j.at("azimuth_deg").get<double>();
@@ -129,11 +137,15 @@ ManifestFile manifestFile(json entry) {
   f.path = text(entry, "path");
   f.product = text(entry, "product");
   f.format = text(entry, "format");
-  f.layout = entry.contains("face") ? "faces" : text(entry, "layout");
+  f.image_format = parseName<ImageFormat>(f.format);
+  const bool cubeLevel = f.product == "specular" || f.product == "irradiance";  // (the preview's layout is prose)
+  if (cubeLevel && f.image_format && !entry.contains("face"))
+    f.layout = choice<OutputLayout>(entry, "layout", "faces");
   f.face = text(entry, "face");
   f.pixel = text(entry, "pixel");
   f.preset = text(entry, "preset");
-  f.encoding = text(entry, "encoding");
+  if (f.image_format == ImageFormat::Png && entry.contains("decode"))
+    f.ldr_encoding = choice<LdrEncoding>(entry, "encoding", "rgbm");
   f.array = text(entry, "array");
   f.level = entry.value("level", -1);
   f.range = entry.value("range", 0.0);
@@ -177,7 +189,7 @@ Manifest manifestFromJson(const json& j, const std::string& path) {
     for (const json& f : j["files"]) m.files.push_back(manifestFile(f));
     m.timings_ms = j.value("timings_ms", json::object());
     for (const json& w : j.value("warnings", json::array())) m.warnings.push_back(w.get<std::string>());
-  } catch (const nlohmann::json::exception& e) {
+  } catch (const std::exception& e) {
     throw ManifestError(path + ": " + e.what());
   }
   return m;

@@ -22,13 +22,17 @@
 #include <nlohmann/json.hpp>
 
 #include "procedural.h"
+#include "settings_enums.h"
 
 namespace envbake {
 
 constexpr int kManifestFormatVersion = 1;
 
 struct ManifestFile {
-  std::string path, product, format, layout, face, pixel, preset, encoding, array;
+  std::string path, product, format, face, pixel, preset, array;
+  std::optional<ImageFormat> image_format;     // when format names an image format (not text, json or binary)
+  OutputLayout layout = OutputLayout::Faces;   // a face file, or a strip or lat-long
+  LdrEncoding ldr_encoding = LdrEncoding::Rgbm;  // PNG files
   int level = -1;  // -1: not a level of a chain
   double range = 0, gamma = 0;
   nlohmann::ordered_json json;  // the entry as written
@@ -65,7 +69,8 @@ struct ManifestCdf {
 struct ManifestInput {
   std::optional<std::string> path;            // null for a procedural input
   std::optional<ProceduralSpec> procedural;
-  std::string sha256, spec_sha256, layout = "auto";
+  std::string sha256, spec_sha256;
+  InputLayout layout = InputLayout::Auto;
   double scale = 1.0, rotation_deg = 0;
 };
 
@@ -98,7 +103,8 @@ ProceduralSpec proceduralFromJson(const nlohmann::ordered_json& j);
 ManifestFile manifestFile(nlohmann::ordered_json entry);
 
 nlohmann::ordered_json manifestJson(const Manifest& m);
-// Reads format versions 1 (this one). Throws ManifestError naming the file and what is wrong.
+// Reads format version 1 (this one). Throws ManifestError naming the file and what is wrong, a name envbake does
+// not write included.
 Manifest readManifest(const std::string& path);
 Manifest manifestFromJson(const nlohmann::ordered_json& j, const std::string& path);
 

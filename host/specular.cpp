@@ -145,7 +145,7 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
     cl::Program& prog = cl.program("specular.cl");
     cl::Buffer dst = cl.buffer(CL_MEM_WRITE_ONLY, size_t(6) * n * n * sizeof(cl_float4));
     const Stopwatch kernelTime;
-    if (p.method == "quadrature") {
+    if (p.method == LevelMethod::Quadrature) {
       const int lv = int(std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), p.quadrature_face_size) -
                          src.pyramid_sizes.begin());
       if (lv >= levels) throw std::runtime_error("quadrature face size is not a pyramid level (internal error)");
@@ -193,7 +193,7 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
 
 SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int n0, const SpecularSettings& s,
                                 const CubeMap* native) {
-  const SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(s), maxBrightTexels(n0), native);
+  const SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(), maxBrightTexels(), native);
   return bakeSpecularChain(cl, src, s);
 }
 

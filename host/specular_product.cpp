@@ -15,8 +15,8 @@ namespace {
 json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain& chain) {
   const LevelPlan& p = lv.plan;
   json j{{"level", p.level}, {"face_size", p.face_size}, {"roughness", p.roughness}, {"alpha", p.alpha},
-         {"method", p.method}};
-  if (p.method == "footprint") {
+         {"method", name(p.method)}};
+  if (p.method == LevelMethod::Footprint) {
     const double e = cubeEnergy(lv.cube);
     j["method_detail"] = chain.level0_method;
     j["samples"] = nullptr;
@@ -24,7 +24,7 @@ json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain&
     j["error"] = {{"energy_relative_error", st.energy > 0 ? e / st.energy - 1.0 : 0.0},
                   {"note", "against the brute-force box filter: measured by tests/resample_test.cpp"}};
   } else {
-    if (p.method == "fis") {
+    if (p.method == LevelMethod::Fis) {
       j["method_detail"] = "filtered importance sampling of the remainder's pyramid + exact bright texels";
       j["samples"] = p.samples;
       j["lod_bias"] = p.lod_bias;
@@ -77,7 +77,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
   cx.say("specular");
   {
     std::lock_guard lock(cx.cl.deviceMutex());
-    out.source = prepareSpecularSource(cx.cl, cx.env.image, n0, brightThresholdOverMean(s), maxBrightTexels(n0),
+    out.source = prepareSpecularSource(cx.cl, cx.env.image, n0, brightThresholdOverMean(), maxBrightTexels(),
                                        cx.env.inputCube());
     out.chain = bakeSpecularChain(cx.cl, out.source, s);
   }

@@ -17,9 +17,9 @@ namespace {
 json formatsJson(const std::vector<OutputFormat>& formats) {
   json f = json::array();
   for (const OutputFormat& o : formats)
-    f.push_back({{"format", o.format}, {"pixel", o.exr.pixel}, {"compression", o.exr.compression},
-                 {"layout", o.layout}, {"encoding", o.encoding}, {"preset", o.preset}, {"range", o.range},
-                 {"gamma", o.gamma}, {"range_cap", o.range_cap}});
+    f.push_back({{"format", name(o.format)}, {"pixel", name(o.exr.pixel)}, {"compression", name(o.exr.compression)},
+                 {"layout", name(o.layout)}, {"encoding", name(o.encoding)}, {"preset", name(o.preset)},
+                 {"range", o.range}, {"gamma", o.gamma}, {"range_cap", o.range_cap}});
   return f;
 }
 
@@ -28,9 +28,9 @@ json productSettingsJson(const Job& job) {
   const IrradianceSettings& ir = job.irradiance_settings;
   return {{"specular", job.specular ? json{{"levels", sp.levels}, {"min_face_size", sp.min_face_size},
                                            {"error_target", sp.error_target}, {"samples", sp.samples},
-                                           {"method", sp.method}}
+                                           {"method", name(sp.method)}}
                                     : json(false)},
-          {"irradiance", job.irradiance ? json{{"cube_size", ir.cube_size}, {"sh_window", ir.sh_window},
+          {"irradiance", job.irradiance ? json{{"cube_size", ir.cube_size}, {"sh_window", name(ir.sh_window)},
                                                {"cutoff", ir.sh_window_cutoff}, {"sh_max_error", ir.sh_max_error}}
                                         : json(false)},
           {"dfg", job.dfg ? json{{"size", job.dfg_settings.size}, {"multiscatter", job.dfg_settings.multiscatter}}
@@ -42,7 +42,7 @@ json productSettingsJson(const Job& job) {
 
 json settingsJson(const Job& job) {
   json s{{"input", job.input.is_procedural ? proceduralJson(job.input.procedural)
-                                           : json{{"layout", job.input.layout}, {"scale", job.input.scale}}},
+                                           : json{{"layout", name(job.input.layout)}, {"scale", job.input.scale}}},
          {"rotation_deg", job.rotation_deg},
          {"cube_size", job.cube_size}};
   s.update(productSettingsJson(job));

@@ -60,11 +60,13 @@ std::string pct(double v) {
 
 // The files of one product level in one format: six faces, a strip, or a lat-long.
 struct FileGroup {
-  std::string format, layout, pixel;
+  ImageFormat format = ImageFormat::Exr;
+  OutputLayout layout = OutputLayout::Faces;
+  std::string pixel;
   std::vector<ManifestFile> entries;
   std::string label() const {
     std::string p = entries.front().path;
-    if (layout == "faces" && entries.size() > 1) {
+    if (layout == OutputLayout::Faces && entries.size() > 1) {
       const std::string suffix = std::string(faceFileSuffix(0));
       const size_t at = p.rfind(suffix + ".");
       if (at != std::string::npos) p = p.substr(0, at) + "{face}" + p.substr(at + suffix.size());
@@ -79,11 +81,11 @@ std::vector<FileGroup> groupsOf(const std::vector<ManifestFile>& files, const st
   for (const ManifestFile& f : files) {
     if (f.product != product) continue;
     if (level >= 0 && f.level != level) continue;
-    if (f.format != "exr" && f.format != "hdr" && f.format != "png") continue;  // e.g. sh9.txt
-    const std::string key = f.format + "|" + f.layout + "|" + f.pixel + "|" + f.preset + "|" + std::to_string(f.range);
+    if (!f.image_format) continue;  // e.g. sh9.txt
+    const std::string key = f.format + "|" + name(f.layout) + "|" + f.pixel + "|" + f.preset + "|" + std::to_string(f.range);
     if (!groups.count(key)) {
       order.push_back(key);
-      groups[key] = FileGroup{f.format, f.layout, f.pixel, {}};
+      groups[key] = FileGroup{*f.image_format, f.layout, f.pixel, {}};
     }
     groups[key].entries.push_back(f);
   }
@@ -102,17 +104,17 @@ struct ReadCube {
 };
 ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
   ReadCube r;
-  if (g.layout == "equirect") {
+  if (g.layout == OutputLayout::Equirect) {
     const ImagePixels p = readImagePixels((dir / g.entries.front().path).string());
     r.nonfinite = countNonfinite(p.f);
     r.comparable = false;
     return r;
   }
-  if (g.layout == "strip") {
+  if (g.layout == OutputLayout::Strip) {
     const std::string path = (dir / g.entries.front().path).string();
     const ImagePixels raw = readImagePixels(path);
     r.nonfinite = countNonfinite(raw.f);
-    LoadedMap m = loadMap(path, LoadOptions{"strip", 1.0});
+    LoadedMap m = loadMap(path, LoadOptions{InputLayout::Strip, 1.0});
     r.cube = std::move(m.cube);
     if (r.cube.size != n) throw std::runtime_error(path + ": face size " + std::to_string(r.cube.size) + ", manifest says " + std::to_string(n));
     return r;
@@ -127,11 +129,11 @@ ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
     const std::string path = (dir / e.path).string();
     if (fi < 0) throw std::runtime_error(path + ": face '" + face + "' is not one of +X .. -Z");
     std::vector<float> rgb(size_t(n) * n * 3);
-    if (g.format == "png") {
+    if (g.format == ImageFormat::Png) {
       const ImagePixels p = readImagePixels(path, OIIO::TypeDesc::UINT8);
       if (p.width != n || p.height != n || p.channels != 4)
         throw std::runtime_error(path + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " RGBA");
-      r.preset = ldrCustomPreset(e.encoding.empty() ? "rgbm" : e.encoding, e.range, e.gamma);
+      r.preset = ldrCustomPreset(e.ldr_encoding, e.range, e.gamma);
       r.ldr = true;
       decodeLdr(p.bytes.data(), size_t(n) * n, r.preset, rgb.data());
     } else {
@@ -168,7 +170,7 @@ std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, con
       const double y = luminance(t[k][0], t[k][1], t[k][2]), yd = luminance(dec[k * 3], dec[k * 3 + 1], dec[k * 3 + 2]);
       yStored.push_back(yd), yTrue.push_back(y);
     }
-  } else if (g.pixel == "half") {
+  } else if (g.format == ImageFormat::Exr && parseName<ExrPixel>(g.pixel) == ExrPixel::Half) {
     for (auto& c : t) {
       for (double& x : c) x = std::min(x, double(kHalfMax));
       const double yc = luminance(c[0], c[1], c[2]);
@@ -176,7 +178,7 @@ std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, con
                                   float(Imath::half(float(c[2]))));
       yStored.push_back(yh), yTrue.push_back(yc);
     }
-  } else if (g.pixel == "rgbe") {
+  } else if (g.format == ImageFormat::Hdr) {  // RGBE
     for (const auto& c : t) {
       float v[3] = {float(c[0]), float(c[1]), float(c[2])};
       rgbeRound(v);

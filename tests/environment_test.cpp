@@ -76,7 +76,7 @@ TEST(Environment, TheFileConventionAndTheRotationAddUp) {
 TEST(Environment, ABlackProceduralMapIsSanitisedAndWarned) {
   InputSpec in;
   in.is_procedural = true;
-  in.procedural.kind = "constant";
+  in.procedural.kind = ProceduralKind::Constant;
   in.procedural.width = 16;
   in.procedural.value = {0, 0, 0};
   const Environment env = resolveEnvironment(&runtime(), in, 0, 0);

@@ -17,7 +17,7 @@ using namespace envbake::test;
 namespace {
 IrradianceResult bakeAndReport(const EquirectImage& img, const char* label, double* cubeErr) {
   IrradianceSettings s;
-  s.sh_window = "auto";
+  s.sh_window = ShWindow::Auto;
   const IrradianceResult r = bakeIrradiance(runtime(), img, s);
   const Stopwatch sw;
   const std::vector<double> ref = reference::irradianceCube(reference::sourceTexels(img), r.cube.size);
@@ -78,8 +78,7 @@ TEST(Irradiance, TheSpecularPreparationServesItEquallyWell) {
   for (const std::string& name : {std::string("pedestrian_overpass_512.hdr"), std::string("st_fagans_interior_512.hdr"),
                                   std::string("venice_sunset_512.hdr")}) {
     const EquirectImage img = loadMap(dataMap(name)).image;
-    const SpecularSettings ss;
-    const SpecularSource src = prepareSpecularSource(runtime(), img, 128, brightThresholdOverMean(ss), maxBrightTexels(128));
+    const SpecularSource src = prepareSpecularSource(runtime(), img, 128, brightThresholdOverMean(), maxBrightTexels());
     ASSERT_TRUE(irradianceCanShare(src));
     const IrradianceResult own = bakeIrradiance(runtime(), img, {}), shared = bakeIrradiance(runtime(), img, {}, nullptr, &src);
     EXPECT_FALSE(own.shared_preparation);

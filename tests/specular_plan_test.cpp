@@ -28,7 +28,7 @@ TEST(SpecularPlan, LevelsMapRoughnessLinearlyAndHalveTheFaces) {
     EXPECT_DOUBLE_EQ(plans[k].roughness, k / 5.0);
     EXPECT_DOUBLE_EQ(plans[k].alpha, plans[k].roughness * plans[k].roughness);
   }
-  EXPECT_EQ(plans[0].method, "footprint");
+  EXPECT_EQ(plans[0].method, LevelMethod::Footprint);
   EXPECT_EQ(planSpecularLevels(4, 1, 32, remainder(1.0), SpecularSettings{})[0].roughness, 0.0);  // one level
   EXPECT_EQ(planSpecularLevels(4, 5, 32, remainder(1.0), SpecularSettings{})[4].face_size, 1);   // never below 1
 }
@@ -40,9 +40,9 @@ TEST(SpecularPlan, EveryAutoLevelMeetsTheTarget) {
       s.error_target = target;
       for (const LevelPlan& p : planSpecularLevels(256, 6, 256, remainder(cv), s)) {
         if (p.level == 0) continue;
-        EXPECT_TRUE(p.method == "fis" || p.method == "quadrature") << p.method;
+        EXPECT_TRUE(p.method == LevelMethod::Fis || p.method == LevelMethod::Quadrature) << name(p.method);
         EXPECT_LE(p.estimated_error, target) << "cv " << cv << " target " << target << " level " << p.level;
-        if (p.method == "quadrature") {
+        if (p.method == LevelMethod::Quadrature) {
           EXPECT_GE(p.quadrature_face_size, 8);
           EXPECT_LE(p.quadrature_face_size, 256);
         } else {
@@ -55,7 +55,7 @@ TEST(SpecularPlan, EveryAutoLevelMeetsTheTarget) {
 
 TEST(SpecularPlan, AFlatRemainderNeedsFewerDrawsThanAContrastyOne) {
   SpecularSettings fis;
-  fis.method = "fis";
+  fis.method = SpecularMethod::Fis;
   const auto flat = planSpecularLevels(128, 5, 128, remainder(0.2), fis);
   const auto contrasty = planSpecularLevels(128, 5, 128, remainder(4.0), fis);
   for (int k = 1; k < 5; ++k) EXPECT_LT(flat[k].samples, contrasty[k].samples) << "level " << k;
@@ -63,16 +63,16 @@ TEST(SpecularPlan, AFlatRemainderNeedsFewerDrawsThanAContrastyOne) {
 
 TEST(SpecularPlan, ForcedMethodsAndSamplesAreObeyed) {
   SpecularSettings quad;
-  quad.method = "quadrature";
+  quad.method = SpecularMethod::Quadrature;
   for (const LevelPlan& p : planSpecularLevels(64, 4, 64, remainder(1.0), quad)) {
     if (p.level == 0) continue;
-    EXPECT_EQ(p.method, "quadrature");
+    EXPECT_EQ(p.method, LevelMethod::Quadrature);
   }
   SpecularSettings samples;
   samples.samples = 512;
   for (const LevelPlan& p : planSpecularLevels(64, 4, 64, remainder(1.0), samples))
     if (p.level > 0) {
-      EXPECT_EQ(p.method, "fis");
+      EXPECT_EQ(p.method, LevelMethod::Fis);
       EXPECT_EQ(p.samples, 512);
     }
 }
@@ -80,7 +80,7 @@ TEST(SpecularPlan, ForcedMethodsAndSamplesAreObeyed) {
 TEST(SpecularPlan, TheQuadratureLevelStaysInsideThePyramid) {
   // A small base: the quadrature level can be no finer than it, even where the target wants finer.
   SpecularSettings s;
-  s.method = "quadrature";
+  s.method = SpecularMethod::Quadrature;
   s.error_target = 1e-4;
   for (const LevelPlan& p : planSpecularLevels(32, 3, 32, remainder(1.0), s)) {
     if (p.level == 0) continue;
