@@ -38,7 +38,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -48,8 +47,8 @@
 
 #include "cmgen_levels.h"
 #include "conventions.h"
-#include "cube_pyramid.h"
 #include "luminance_error.h"
+#include "manifest.h"
 #include "map_loader.h"
 #include "reference/resample.h"
 #include "reference/specular.h"
@@ -102,28 +101,25 @@ struct ToolLevel {
 };
 
 std::vector<ToolLevel> envbakeLevels(const fs::path& manifest, std::vector<std::string>& notes) {
-  std::ifstream is(manifest);
-  if (!is) throw std::runtime_error(manifest.string() + ": cannot open");
-  const nlohmann::json m = nlohmann::json::parse(is);
+  const Manifest m = readManifest(manifest.string());
   const fs::path dir = manifest.parent_path();
   std::vector<ToolLevel> out;
-  if (!m.contains("products") || !m["products"].contains("specular")) {
+  if (!m.products.specular) {
     notes.push_back("envbake manifest has no specular product");
     return out;
   }
-  for (const auto& l : m["products"]["specular"]["levels"]) {
+  for (const ManifestLevel& l : m.products.specular->levels) {
     ToolLevel t;
-    t.level = l.at("level").get<int>();
-    t.n = l.at("face_size").get<int>();
-    t.alpha = l.at("alpha").get<double>();
+    t.level = l.level;
+    t.n = l.face_size;
+    t.alpha = l.alpha;
     std::array<bool, 6> have{};
-    for (const auto& f : m.at("files")) {
-      if (f.value("product", "") != "specular" || f.value("level", -1) != t.level) continue;
-      const std::string face = f.at("face").get<std::string>();
+    for (const ManifestFile& f : m.files) {
+      if (f.product != "specular" || f.level != t.level || f.face.empty()) continue;
       for (int k = 0; k < 6; ++k)
-        if (face == faceName(k)) {
-          t.faces[k] = readFace(dir / f.at("path").get<std::string>());
-          if (t.faces[k].n != t.n) throw std::runtime_error(f.at("path").get<std::string>() + ": size differs from face_size");
+        if (f.face == faceName(k) && !have[k]) {
+          t.faces[k] = readFace(dir / f.path);
+          if (t.faces[k].n != t.n) throw std::runtime_error(f.path + ": size differs from face_size");
           have[k] = true;
         }
     }
@@ -190,16 +186,8 @@ struct Reference {
     std::vector<std::array<double, 3>> v;
     if (cube && cube->size > 0 && yaw == 0) {
       if (alpha == 0) {
-        // Level 0 of a cube input: its exact box filter, when the face sizes nest.
-        if (cube->size % n == 0) {
-          const CubeMap box = downsampleCube(*cube, n);
-          for (const auto& t : texels) {
-            const float* p = box.at(t.face, t.i, t.j);
-            v.push_back({p[0], p[1], p[2]});
-          }
-        } else {
-          v = boxAt(yaw, n, texels);
-        }
+        // Level 0 of a cube input: the reference box filter of its own texels, at any face size.
+        v = reference::boxFilteredTexels(*cube, n, texels);
       } else {
         auto s = src.find(yaw);
         if (s == src.end()) s = src.emplace(yaw, reference::sourceTexels(*cube)).first;

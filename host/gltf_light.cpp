@@ -24,44 +24,52 @@ Sh9Rgb toBabylonShSigns(const Sh9Rgb& sh) { return negate(sh, {1, 3, 5, 7}); }
 
 Sh9Rgb mirrorShX(const Sh9Rgb& sh) { return negate(sh, {3, 4, 7}); }
 
-nlohmann::ordered_json gltfLightJson(const std::string& name, const Sh9Rgb& irradianceE, int specularImageSize,
-                                     const std::vector<GltfSpecularLevel>& levels, double intensity, double yawDeg) {
-  using nlohmann::ordered_json;
+namespace {
+
+using nlohmann::ordered_json;
+
+void requireValid(int specularImageSize, const std::vector<GltfSpecularLevel>& levels, const Sh9Rgb& irradianceE,
+                  double intensity, double yawDeg) {
   if (levels.empty()) throw std::invalid_argument("gltfLightJson: no specular levels");
   if (specularImageSize <= 0) throw std::invalid_argument("gltfLightJson: specularImageSize must be positive");
   if (!finite(intensity) || !finite(yawDeg)) throw std::invalid_argument("gltfLightJson: non-finite intensity or yaw");
   for (const auto& c : irradianceE)
     for (double v : c)
       if (!finite(v)) throw std::invalid_argument("gltfLightJson: non-finite irradiance coefficient");
-
-  ordered_json warnings = ordered_json::array();
-
-  // Images, level-major then face order +X..-Z; specularImages refers to them by index.
-  ordered_json images = ordered_json::array();
-  ordered_json specularImages = ordered_json::array();
-  for (size_t k = 0; k < levels.size(); ++k) {
+  for (size_t k = 0; k < levels.size(); ++k)
     if (levels[k].face_uris.size() != 6)
       throw std::invalid_argument("gltfLightJson: level " + std::to_string(k) + " does not have 6 faces");
+}
+
+// Images, level-major then face order +X..-Z; specularImages refers to them by index.
+void imageLists(const std::vector<GltfSpecularLevel>& levels, ordered_json& images, ordered_json& specularImages) {
+  images = ordered_json::array();
+  specularImages = ordered_json::array();
+  for (const GltfSpecularLevel& level : levels) {
     ordered_json faces = ordered_json::array();
-    for (const std::string& uri : levels[k].face_uris) {
+    for (const std::string& uri : level.face_uris) {
       faces.push_back(images.size());
       images.push_back(ordered_json{{"uri", uri}});
     }
     specularImages.push_back(std::move(faces));
   }
+}
 
+void sizeWarnings(int specularImageSize, size_t levelCount, ordered_json& warnings) {
   const bool pow2 = (specularImageSize & (specularImageSize - 1)) == 0;
   if (!pow2)
     warnings.push_back("specularImageSize " + std::to_string(specularImageSize) +
                        " is not a power of two: the extension requires one and Babylon.js refuses the texture");
   int chain = 1;  // levels a full mip chain from specularImageSize down to 1 x 1 holds
   for (int s = specularImageSize; s > 1; s >>= 1) ++chain;
-  if (static_cast<int>(levels.size()) > chain)
+  if (static_cast<int>(levelCount) > chain)
     warnings.push_back("more specular levels than the mip chain of specularImageSize holds");
+}
 
-  // Rotation about +Y as a glTF quaternion [x, y, z, w], the rotation conventions.h rotateY(d, yaw) describes
-  // (right-handed, +Z toward +X). Yaw is wrapped to [-180, 180) so that w >= 0.
-  double yaw = std::fmod(yawDeg, 360.0);
+// Rotation about +Y as a glTF quaternion [x, y, z, w], the rotation conventions.h rotateY(d, yaw) describes
+// (right-handed, +Z toward +X). Yaw is wrapped to [-180, 180) so that w >= 0.
+ordered_json yawQuaternion(double yawDeg, double& yaw, ordered_json& warnings) {
+  yaw = std::fmod(yawDeg, 360.0);
   if (yaw >= 180.0) yaw -= 360.0;
   if (yaw < -180.0) yaw += 360.0;
   const double half = 0.5 * yaw * kPi / 180.0;
@@ -69,18 +77,11 @@ nlohmann::ordered_json gltfLightJson(const std::string& name, const Sh9Rgb& irra
   if (qy < 0.0)
     warnings.push_back("rotation has a negative component; the extension's light.schema.json limits components to "
                        "[0, 1] (a schema quirk: such a yaw has no quaternion inside it)");
+  return {0.0, qy, 0.0, std::cos(half)};
+}
 
-  ordered_json coeffs = ordered_json::array();
-  for (const auto& c : toBabylonShSigns(irradianceE)) coeffs.push_back({c[0], c[1], c[2]});
-
-  ordered_json light;
-  light["name"] = name;
-  light["rotation"] = {0.0, qy, 0.0, std::cos(half)};
-  light["intensity"] = intensity;
-  light["irradianceCoefficients"] = std::move(coeffs);
-  light["specularImageSize"] = specularImageSize;
-  light["specularImages"] = std::move(specularImages);
-
+// The document around one light: the extension, a scene that references the light, and the images.
+ordered_json lightDocument(ordered_json light, ordered_json images) {
   ordered_json doc;
   doc["asset"] = {{"version", "2.0"}, {"generator", "envbake"}};
   doc["extensionsUsed"] = ordered_json::array({"EXT_lights_image_based"});
@@ -93,8 +94,12 @@ nlohmann::ordered_json gltfLightJson(const std::string& name, const Sh9Rgb& irra
   doc["scenes"] = ordered_json::array();
   doc["scenes"].push_back(std::move(scene));
   doc["images"] = std::move(images);
+  return doc;
+}
 
-  ordered_json& ex = doc["extras"];
+// What the light's numbers mean, for people and loaders: the coefficients' basis, the frame, the faces' orientation
+// against the extension's flip rule, the images, the rotation and the sources.
+void describe(ordered_json& ex) {
   ex["coefficients"] =
       "irradianceCoefficients are irradiance E_lm = A_l L_lm (A0 = pi, A1 = 2pi/3, A2 = pi/4), RGB, in the order l00, "
       "l1-1, l10, l11, l2-2, l2-1, l20, l21, l22, in Babylon.js's real SH basis, whose constants are negative for "
@@ -126,6 +131,29 @@ nlohmann::ordered_json gltfLightJson(const std::string& name, const Sh9Rgb& irra
       "rotation is the quaternion [x, y, z, w] of a turn of yaw_deg about +Y (right-handed, +Z toward +X), for the "
       "engine to apply on top of the baked data; the job's rotation_deg is already baked into faces and coefficients. "
       "Babylon inverts it in left-handed scenes so that the turn keeps its sense through the x mirror.";
+}
+
+}  // namespace
+
+nlohmann::ordered_json gltfLightJson(const std::string& name, const Sh9Rgb& irradianceE, int specularImageSize,
+                                     const std::vector<GltfSpecularLevel>& levels, double intensity, double yawDeg) {
+  requireValid(specularImageSize, levels, irradianceE, intensity, yawDeg);
+  ordered_json warnings = ordered_json::array(), images, specularImages;
+  imageLists(levels, images, specularImages);
+  sizeWarnings(specularImageSize, levels.size(), warnings);
+  double yaw = 0;
+  ordered_json coeffs = ordered_json::array();
+  for (const auto& c : toBabylonShSigns(irradianceE)) coeffs.push_back({c[0], c[1], c[2]});
+  ordered_json light;
+  light["name"] = name;
+  light["rotation"] = yawQuaternion(yawDeg, yaw, warnings);
+  light["intensity"] = intensity;
+  light["irradianceCoefficients"] = std::move(coeffs);
+  light["specularImageSize"] = specularImageSize;
+  light["specularImages"] = std::move(specularImages);
+  ordered_json doc = lightDocument(std::move(light), std::move(images));
+  ordered_json& ex = doc["extras"];
+  describe(ex);
   ex["yaw_deg"] = yaw;
   ex["intensity"] = "always written: Babylon's loader multiplies the SH by intensity even when it is absent (NaN).";
   ex["sources"] = {
