@@ -42,19 +42,28 @@ add_custom_target(envbake_build_info
   BYPRODUCTS ${BUILD_INFO_CPP}
   COMMENT "Recording the git commit")
 
-file(GLOB ENVBAKE_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp ${CMAKE_SOURCE_DIR}/host/reference/*.cpp)
-list(REMOVE_ITEM ENVBAKE_LIB_SOURCES ${CMAKE_SOURCE_DIR}/host/main.cpp)
-add_library(envbake_lib STATIC ${ENVBAKE_LIB_SOURCES} ${EMBEDDED_KERNELS_CPP} ${BUILD_INFO_CPP})
-add_dependencies(envbake_lib envbake_build_info)
-target_include_directories(envbake_lib PUBLIC ${CMAKE_SOURCE_DIR}/host)
-target_compile_definitions(envbake_lib PUBLIC
+# The core library: the pipeline and everything it needs (host/core, gpu, stages, io, batch, products) and the CPU
+# reference. The tools (host/tools: verify, chart, the cmgen comparison, test-map downsizing) are a library of their
+# own that links the core; the core never calls them. The command line (host/cli) links both.
+set(ENVBAKE_CORE_FOLDERS core gpu stages io batch products reference)
+list(TRANSFORM ENVBAKE_CORE_FOLDERS PREPEND ${CMAKE_SOURCE_DIR}/host/ OUTPUT_VARIABLE _core_dirs)
+list(TRANSFORM _core_dirs APPEND /*.cpp OUTPUT_VARIABLE _core_globs)
+file(GLOB ENVBAKE_CORE_SOURCES CONFIGURE_DEPENDS ${_core_globs})
+add_library(envbake_core STATIC ${ENVBAKE_CORE_SOURCES} ${EMBEDDED_KERNELS_CPP} ${BUILD_INFO_CPP})
+add_dependencies(envbake_core envbake_build_info)
+target_include_directories(envbake_core PUBLIC ${CMAKE_SOURCE_DIR}/host)
+target_compile_definitions(envbake_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
   ENVBAKE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(envbake_lib PUBLIC OpenCL::OpenCL OpenImageIO::OpenImageIO OpenEXR::OpenEXR
+target_link_libraries(envbake_core PUBLIC OpenCL::OpenCL OpenImageIO::OpenImageIO OpenEXR::OpenEXR
   yaml-cpp nlohmann_json::nlohmann_json glm::glm OpenSSL::Crypto Threads::Threads)
 
-add_executable(envbake host/main.cpp)
-target_link_libraries(envbake PRIVATE envbake_lib CLI11::CLI11)
+file(GLOB ENVBAKE_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/tools/*.cpp)
+add_library(envbake_tools STATIC ${ENVBAKE_TOOLS_SOURCES})
+target_link_libraries(envbake_tools PUBLIC envbake_core)
+
+add_executable(envbake host/cli/main.cpp)
+target_link_libraries(envbake PRIVATE envbake_tools CLI11::CLI11)
 
 include(cmake/install.cmake)
 

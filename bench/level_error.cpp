@@ -3,7 +3,7 @@
 // deterministic subset of texels per level. Used by bench/vs-cmgen; not a test.
 //
 //   envbake_level_error check MAP
-//       "ok WIDTHxHEIGHT yaw=DEG" when host/map_loader.h reads MAP, else "skipped: <reason>" (exit 3).
+//       "ok WIDTHxHEIGHT yaw=DEG" when host/io/map_loader.h reads MAP, else "skipped: <reason>" (exit 3).
 //   envbake_level_error errors MAP [--envbake MANIFEST] [--cmgen DIR] [--subset N] [--all-below N]
 //                                  [--cmgen-yaw DEG]   (the yaw of the reference cmgen is compared with; default 0)
 //       Tab-separated lines on stdout, progress on stderr:
@@ -13,7 +13,7 @@
 //         orient confirmed|MISMATCH WORST_MATCH WORST_RATIO DETAIL   or   orient unchecked WHY
 //         note TEXT
 //         reference_s TOTAL
-//       or "skipped<TAB>reason" (exit 3) when host/map_loader.h rejects MAP.
+//       or "skipped<TAB>reason" (exit 3) when host/io/map_loader.h rejects MAP.
 //   envbake_level_error orient MANIFEST CMGEN_DIR
 //       The exhaustive search that found kCmgenFace below: for each of our faces, every cmgen face file in all
 //       8 orientations, ranked by the luminance relRMSE of the two level-0 faces.
@@ -26,7 +26,7 @@
 // piecewise constant over its texels, averaged over the cube texel's solid angle), computed per listed texel by
 // reference::boxFilteredTexels, which splits the source texels that texel's boundary crosses.
 //
-// cmgen's files, levels, alphas and face mapping: host/cmgen_levels.h. It ignores OpenEXR's envmap attribute, so
+// cmgen's files, levels, alphas and face mapping: host/tools/cmgen_levels.h. It ignores OpenEXR's envmap attribute, so
 // a latlong EXR is compared with the reference in the file's own orientation (yaw 0) for cmgen.
 #include <OpenImageIO/imageio.h>
 
@@ -45,14 +45,14 @@
 #include <tuple>
 #include <vector>
 
-#include "cmgen_levels.h"
-#include "conventions.h"
-#include "luminance_error.h"
-#include "manifest.h"
-#include "map_loader.h"
+#include "tools/cmgen_levels.h"
+#include "core/conventions.h"
+#include "core/luminance_error.h"
+#include "batch/manifest.h"
+#include "io/map_loader.h"
 #include "reference/resample.h"
 #include "reference/specular.h"
-#include "stopwatch.h"
+#include "core/stopwatch.h"
 
 using namespace envbake;
 namespace fs = std::filesystem;
@@ -215,7 +215,7 @@ struct Err {
   size_t compared = 0, excluded = 0;
 };
 
-// The relRMSE of host/luminance_error.h over the texels whose baked value is finite (the others are counted).
+// The relRMSE of host/core/luminance_error.h over the texels whose baked value is finite (the others are counted).
 Err levelError(const ToolLevel& t, const std::vector<TexelId>& texels, const std::vector<std::array<double, 3>>& ref) {
   std::vector<double> yb, yt;
   Err e;

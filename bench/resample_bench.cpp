@@ -1,10 +1,10 @@
 // Google Benchmark timings of the level-0 resample on the OpenCL device (PoCL here). Not a test.
 #include <benchmark/benchmark.h>
 
-#include "map_stats.h"
-#include "opencl_runtime.h"
-#include "procedural.h"
-#include "resample.h"
+#include "core/map_stats.h"
+#include "gpu/opencl_runtime.h"
+#include "stages/procedural.h"
+#include "stages/resample.h"
 
 using namespace envbake;
 

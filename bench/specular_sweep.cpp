@@ -1,5 +1,5 @@
 // Measures the error and cost of each way of baking a specular level, against the brute-force reference, so that
-// host/specular_plan.cpp's rule rests on numbers: for every level k >= 1 of a map, FIS at several draw counts
+// host/stages/specular_plan.cpp's rule rests on numbers: for every level k >= 1 of a map, FIS at several draw counts
 // and lod biases, and quadrature at several pyramid levels, each with the bright-texel threshold given.
 //
 //   envbake_specular_sweep MAP [--downsize F] [--cube N] [--levels K] [--threshold T] [--texels M]
@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "equirect_downsize.h"
-#include "map_loader.h"
+#include "tools/equirect_downsize.h"
+#include "io/map_loader.h"
 #include "reference/specular.h"
-#include "specular.h"
+#include "stages/specular.h"
 
 using namespace envbake;
 

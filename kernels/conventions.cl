@@ -1,5 +1,5 @@
 // Float copies of the docs/conventions.md mappings for the kernels; prepended to every kernel file.
-// The host's double-precision copy (host/conventions.cpp) is separate on purpose: tests compare the two.
+// The host's double-precision copy (host/core/conventions.cpp) is separate on purpose: tests compare the two.
 
 #define PI_F 3.14159265358979323846f
 

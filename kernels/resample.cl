@@ -19,7 +19,7 @@
 // texel are visited (the cap holds the texel's four corners and so the whole texel, which is geodesically
 // convex). Cell edges come from tables built on the host: no transcendental function in the inner loop.
 //
-// keep is the fraction of each source texel kept in the remainder (host/bright_texels.h); the remainder,
+// keep is the fraction of each source texel kept in the remainder (host/stages/bright_texels.h); the remainder,
 // src * keep, is integrated alongside into dst_rem with the same clipped areas.
 
 inline float2 project(float3 d, float3 o, float3 u, float3 v) {

@@ -3,7 +3,7 @@
 //   value(R) = integral L(l) w(R.l) dl / integral w(R.l) dl,   w(c) = D(h) max(0, c),
 //   (n.h)^2 = (1 + c) / 2, so D = alpha^2 / (pi t^2) with t = (1 - c) / 2 + alpha^2 (1 + c) / 2.
 //
-// The environment arrives in two parts (host/bright_texels.h): a smooth remainder, as a cube pyramid, and the
+// The environment arrives in two parts (host/stages/bright_texels.h): a smooth remainder, as a cube pyramid, and the
 // few brightest texels as points with their energy (radiance times exact solid angle). The points are summed
 // exactly for every output texel (bright_sum); the remainder is integrated by one of two methods:
 //

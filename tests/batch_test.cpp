@@ -1,4 +1,4 @@
-// The batch runner (host/main.cpp, host/bake.cpp, host/job_schema.cpp): check, defaults, include, globs,
+// The batch runner (host/cli/main.cpp, host/batch/bake.cpp, host/batch/job_schema.cpp): check, defaults, include, globs,
 // incremental re-bakes, failure isolation and report.json, sharding, and outputs that survive SIGKILL.
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "job_schema.h"
+#include "batch/job_schema.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;

@@ -1,5 +1,5 @@
-// Importance-sampling tables (kernels/cdf.cl, host/cdf.cpp) against the double-precision reference
-// (host/reference/cdf.cpp), and the exported files proven by sampling statistics through host/cdf_sampler.cpp.
+// Importance-sampling tables (kernels/cdf.cl, host/stages/cdf.cpp) against the double-precision reference
+// (host/reference/cdf.cpp), and the exported files proven by sampling statistics through host/stages/cdf_sampler.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "cdf.h"
-#include "cdf_sampler.h"
-#include "conventions.h"
-#include "map_loader.h"
+#include "stages/cdf.h"
+#include "stages/cdf_sampler.h"
+#include "core/conventions.h"
+#include "io/map_loader.h"
 #include "reference/cdf.h"
 #include "test_support.h"
 

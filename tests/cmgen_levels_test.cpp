@@ -1,4 +1,4 @@
-// Reading Filament cmgen's levels (host/cmgen_levels.cpp): the face table against cmgen's own convention, its
+// Reading Filament cmgen's levels (host/tools/cmgen_levels.cpp): the face table against cmgen's own convention, its
 // alphas, a failing run, and (when cmgen is installed) its points on the chart.
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <fstream>
 #include <string>
 
-#include "cmgen_levels.h"
-#include "conventions.h"
+#include "tools/cmgen_levels.h"
+#include "core/conventions.h"
 #include "test_support.h"
 
 using namespace envbake;

@@ -1,9 +1,9 @@
-// host/conventions.cpp against docs/conventions.md, entry by entry.
+// host/core/conventions.cpp against docs/conventions.md, entry by entry.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "conventions.h"
+#include "core/conventions.h"
 
 using namespace envbake;
 

@@ -1,4 +1,4 @@
-// Cube inputs of any face size, baked at any cube_size: host/cube_resample.cpp against the reference box filter
+// Cube inputs of any face size, baked at any cube_size: host/stages/cube_resample.cpp against the reference box filter
 // (host/reference/resample.cpp), every specular level of a sun cube against the brute-force reference over the
 // input's own texels, and the command line's bake and verify agreeing on six face files of sizes that are not
 // powers of two (48, 80, 96, 384). Before the exact cube resample, a face size that was not cube_size times a
@@ -11,13 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "conventions.h"
-#include "cube_layouts.h"
-#include "cube_resample.h"
-#include "exr_writer.h"
+#include "core/conventions.h"
+#include "io/cube_layouts.h"
+#include "stages/cube_resample.h"
+#include "io/exr_writer.h"
 #include "reference/resample.h"
 #include "reference/specular.h"
-#include "specular.h"
+#include "stages/specular.h"
 #include "test_support.h"
 
 using namespace envbake;

@@ -1,4 +1,4 @@
-// host/cube_layouts.cpp: round trips, orientation proofs that do not use the implementation's tables (OpenEXR's
+// host/io/cube_layouts.cpp: round trips, orientation proofs that do not use the implementation's tables (OpenEXR's
 // ImfEnvmap.cpp formulas re-derived here, cross continuity, a real OpenEXR cube's seams) and cube -> equirect.
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "conventions.h"
-#include "cube_layouts.h"
+#include "core/conventions.h"
+#include "io/cube_layouts.h"
 #include "test_support.h"
 
 using namespace envbake;

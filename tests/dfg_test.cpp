@@ -11,7 +11,7 @@
 #include <iterator>
 #include <map>
 
-#include "dfg.h"
+#include "stages/dfg.h"
 #include "reference/dfg.h"
 #include "test_support.h"
 

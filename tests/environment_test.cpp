@@ -1,12 +1,12 @@
-// host/environment.cpp: the one resolution of a job's input that bake, chart and verify share: the cube size and
+// host/stages/environment.cpp: the one resolution of a job's input that bake, chart and verify share: the cube size and
 // its rule (the 4096 clamp included), the input cube kept unless turned, the file's yaw convention, sanitising,
 // and the black-map warning. Verify and bake agreeing on a cube input end to end: tests/cube_input_test.cpp.
 #include <gtest/gtest.h>
 
-#include "conventions.h"
-#include "environment.h"
-#include "exr_writer.h"
-#include "specular.h"
+#include "core/conventions.h"
+#include "stages/environment.h"
+#include "io/exr_writer.h"
+#include "stages/specular.h"
 #include "test_support.h"
 
 using namespace envbake;

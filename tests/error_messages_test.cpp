@@ -13,10 +13,10 @@
 #include <fstream>
 #include <string>
 
-#include "atomic_file.h"
-#include "job_schema.h"
-#include "map_loader.h"
-#include "out_of_memory.h"
+#include "io/atomic_file.h"
+#include "batch/job_schema.h"
+#include "io/map_loader.h"
+#include "core/out_of_memory.h"
 #include "test_support.h"
 
 using namespace envbake;

@@ -1,4 +1,4 @@
-// host/exr_writer.cpp: half output is clamped to 65504, never Inf; float keeps everything.
+// host/io/exr_writer.cpp: half output is clamped to 65504, never Inf; float keeps everything.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "exr_writer.h"
+#include "io/exr_writer.h"
 
 using namespace envbake;
 namespace fs = std::filesystem;

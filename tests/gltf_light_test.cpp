@@ -1,4 +1,4 @@
-// host/gltf_light.cpp: the EXT_lights_image_based document, the Babylon.js sign change and a physics check that
+// host/io/gltf_light.cpp: the EXT_lights_image_based document, the Babylon.js sign change and a physics check that
 // Babylon's evaluation of the written coefficients reproduces envbake's irradiance.
 #include <gtest/gtest.h>
 
@@ -6,9 +6,9 @@
 #include <glm/gtc/quaternion.hpp>
 #include <stdexcept>
 
-#include "conventions.h"
-#include "gltf_light.h"
-#include "sh9.h"
+#include "core/conventions.h"
+#include "io/gltf_light.h"
+#include "stages/sh9.h"
 
 using namespace envbake;
 using nlohmann::ordered_json;

@@ -1,5 +1,5 @@
 // Every input layout against the equirect it was made from, OpenEXR's latlong and cube conventions against each
-// other, and bad files of every format (host/map_loader.cpp, host/cube_layouts.cpp).
+// other, and bad files of every format (host/io/map_loader.cpp, host/io/cube_layouts.cpp).
 #include <gtest/gtest.h>
 
 #include <ImfChannelList.h>
@@ -16,11 +16,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cube_layouts.h"
-#include "map_loader.h"
+#include "io/cube_layouts.h"
+#include "io/map_loader.h"
 #include "reference/resample.h"
-#include "resample.h"
-#include "specular.h"
+#include "stages/resample.h"
+#include "stages/specular.h"
 #include "test_support.h"
 
 using namespace envbake;

@@ -1,14 +1,14 @@
-// The irradiance cube (host/irradiance.cpp, on the device) against the brute-force CPU reference
+// The irradiance cube (host/stages/irradiance.cpp, on the device) against the brute-force CPU reference
 // (host/reference/sh9.cpp), and SH9's error against the cube.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
-#include "irradiance.h"
-#include "map_loader.h"
+#include "stages/irradiance.h"
+#include "io/map_loader.h"
 #include "reference/sh9.h"
-#include "stopwatch.h"
+#include "core/stopwatch.h"
 #include "test_support.h"
 
 using namespace envbake;

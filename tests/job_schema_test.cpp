@@ -1,10 +1,10 @@
-// host/job_schema.cpp: keys, types, ranges and where each error points.
+// host/batch/job_schema.cpp: keys, types, ranges and where each error points.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "job_schema.h"
+#include "batch/job_schema.h"
 
 using namespace envbake;
 namespace fs = std::filesystem;

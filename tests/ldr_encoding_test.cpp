@@ -1,4 +1,4 @@
-// host/ldr_encoding.cpp and host/image_writers.cpp: RGBM / RGBD presets round-trip within their quantisation,
+// host/io/ldr_encoding.cpp and host/io/image_writers.cpp: RGBM / RGBD presets round-trip within their quantisation,
 // clip exactly what lies above their top, and the PNG / Radiance writers keep what they are given.
 //
 // Every check decodes with formulas written again here from each engine's decoder (not decodeLdr), and the PNG
@@ -20,9 +20,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "image_writers.h"
-#include "ldr_encoding.h"
-#include "map_loader.h"
+#include "io/image_writers.h"
+#include "io/ldr_encoding.h"
+#include "io/map_loader.h"
 #include "test_support.h"
 
 using namespace envbake;

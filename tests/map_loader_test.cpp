@@ -1,4 +1,4 @@
-// host/map_loader.cpp: formats, sanitising and the OpenEXR envmap convention.
+// host/io/map_loader.cpp: formats, sanitising and the OpenEXR envmap convention.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <limits>
 
-#include "map_loader.h"
-#include "map_stats.h"
+#include "io/map_loader.h"
+#include "core/map_stats.h"
 #include "test_support.h"
 
 using namespace envbake;

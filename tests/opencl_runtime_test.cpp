@@ -1,7 +1,7 @@
-// host/opencl_runtime.cpp: device selection and how failures are reported.
+// host/gpu/opencl_runtime.cpp: device selection and how failures are reported.
 #include <gtest/gtest.h>
 
-#include "opencl_runtime.h"
+#include "gpu/opencl_runtime.h"
 #include "test_support.h"
 
 using namespace envbake;

@@ -1,4 +1,4 @@
-// Every output format and layout through a real bake (host/cube_writer.cpp): files listed with what decodes them,
+// Every output format and layout through a real bake (host/io/cube_writer.cpp): files listed with what decodes them,
 // the EXR cube file's envmap attribute and orientation, RGBM/RGBD decoded with the manifest's own formula, RGBE,
 // and a half EXR of the sun map without Inf.
 #include <gtest/gtest.h>
@@ -13,8 +13,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "conventions.h"
-#include "map_loader.h"
+#include "core/conventions.h"
+#include "io/map_loader.h"
 #include "test_support.h"
 
 using namespace envbake;

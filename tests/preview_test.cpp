@@ -1,4 +1,4 @@
-// preview.png (host/preview.h): exposure, tone mapping, layout, orientation and robustness, on cubes built here
+// preview.png (host/products/preview.h): exposure, tone mapping, layout, orientation and robustness, on cubes built here
 // (no OpenCL).
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <iostream>
 #include <limits>
 
-#include "conventions.h"
-#include "preview.h"
-#include "stopwatch.h"
+#include "core/conventions.h"
+#include "products/preview.h"
+#include "core/stopwatch.h"
 #include "test_support.h"
 
 using namespace envbake;
@@ -89,7 +89,7 @@ bool isBackground(const uint8_t* p) {
          p[3] == kPreviewBackground[3];
 }
 
-// Normal and n.v of sphere pixel (x, y) of a tile, as host/preview.h defines them.
+// Normal and n.v of sphere pixel (x, y) of a tile, as host/products/preview.h defines them.
 double sphereNv(const PreviewTile& t, int x, int y) {
   const double sx = 2.0 * (x + 0.5) / t.width - 1.0, sy = 1.0 - 2.0 * (y + 0.5) / t.height;
   return std::sqrt(std::max(0.0, 1.0 - sx * sx - sy * sy));

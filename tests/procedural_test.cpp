@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "conventions.h"
-#include "map_stats.h"
-#include "procedural.h"
+#include "core/conventions.h"
+#include "core/map_stats.h"
+#include "stages/procedural.h"
 #include "test_support.h"
 
 using namespace envbake;

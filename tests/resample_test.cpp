@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "conventions.h"
-#include "map_loader.h"
-#include "map_stats.h"
-#include "procedural.h"
+#include "core/conventions.h"
+#include "io/map_loader.h"
+#include "core/map_stats.h"
+#include "stages/procedural.h"
 #include "reference/resample.h"
-#include "resample.h"
+#include "stages/resample.h"
 #include "test_support.h"
 
 using namespace envbake;

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "map_loader.h"
+#include "io/map_loader.h"
 #include "reference/sh9.h"
-#include "sh9.h"
+#include "stages/sh9.h"
 #include "test_support.h"
 
 using namespace envbake;

@@ -1,11 +1,11 @@
-// host/specular_plan.cpp: the level planner on its own, without a device: the roughness mapping, the face sizes,
+// host/stages/specular_plan.cpp: the level planner on its own, without a device: the roughness mapping, the face sizes,
 // level 0's method, forced methods and sample counts, the error estimate against the target, and the quadrature
 // level never finer than the pyramid's base nor coarser than 8.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "specular_plan.h"
+#include "stages/specular_plan.h"
 
 using namespace envbake;
 

@@ -1,4 +1,4 @@
-// The specular chain on the device (kernels/specular.cl, host/specular.cpp) against the brute-force CPU reference
+// The specular chain on the device (kernels/specular.cl, host/stages/specular.cpp) against the brute-force CPU reference
 // (host/reference/specular.cpp): furnace, downsized real maps with and without a sun, edges and corners, and the
 // places where methods break (roughness 0 and 1, one level, 1x1 and 2x2 cubes, a black map).
 #include <gtest/gtest.h>
@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "conventions.h"
-#include "ggx_sampling.h"
-#include "map_loader.h"
+#include "core/conventions.h"
+#include "core/ggx_sampling.h"
+#include "io/map_loader.h"
 #include "reference/specular.h"
-#include "specular.h"
+#include "stages/specular.h"
 #include "test_support.h"
 
 using namespace envbake;

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <memory>
 
-#include "conventions.h"
-#include "equirect_downsize.h"
+#include "core/conventions.h"
+#include "tools/equirect_downsize.h"
 
 namespace envbake::test {
 

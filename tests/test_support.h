@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "cube_map.h"
-#include "equirect_image.h"
-#include "luminance_error.h"
-#include "opencl_runtime.h"
-#include "procedural.h"
+#include "core/cube_map.h"
+#include "core/equirect_image.h"
+#include "core/luminance_error.h"
+#include "gpu/opencl_runtime.h"
+#include "stages/procedural.h"
 
 namespace envbake::test {
 
@@ -49,7 +49,7 @@ EquirectImage constantMap(int width, const Rgb& value);
 // The procedural point map: one texel of grey `value` at (elevationDeg, azimuthDeg) over a grey background.
 EquirectImage pointMap(int width, float value, float background, double elevationDeg, double azimuthDeg);
 
-// Luminance errors of a cube against reference values (rgb doubles, same layout): host/luminance_error.h, with
+// Luminance errors of a cube against reference values (rgb doubles, same layout): host/core/luminance_error.h, with
 // max_rel_error dividing by max(Yref, relFloor * mean(Yref)).
 using ErrorStats = LuminanceError;
 ErrorStats compareLuminance(const std::vector<float>& rgb, const std::vector<double>& ref, double relFloor = 0.0);

@@ -1,4 +1,4 @@
-// host/up_to_date.cpp: the decision a batch makes before each job, on a small real bake. Each way a bake stops
+// host/batch/up_to_date.cpp: the decision a batch makes before each job, on a small real bake. Each way a bake stops
 // holding (no manifest, an unreadable one, another envbake, changed settings, changed input content, a missing
 // file, a preview now wanted) gives its own reason; an untouched bake is "unchanged".
 #include <gtest/gtest.h>
@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bake.h"
-#include "job_schema.h"
+#include "batch/bake.h"
+#include "batch/job_schema.h"
 #include "test_support.h"
-#include "up_to_date.h"
+#include "batch/up_to_date.h"
 
 using namespace envbake;
 using namespace envbake::test;

@@ -1,4 +1,4 @@
-// envbake verify (host/verify.cpp): a fresh bake passes every check in every format; a tampered level, a missing
+// envbake verify (host/tools/verify.cpp): a fresh bake passes every check in every format; a tampered level, a missing
 // file, a non-finite texel and a changed input each fail, naming what is wrong; the CLI's exit codes.
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "test_support.h"
-#include "verify.h"
+#include "tools/verify.h"
 
 using namespace envbake;
 namespace fs = std::filesystem;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "conventions.h"
+#include "core/conventions.h"
 
 namespace envbake::reference {
 

@@ -1,10 +1,10 @@
-// CPU reference of the importance-sampling tables (kernels/cdf.cl, host/cdf.cpp): the same definitions in double
+// CPU reference of the importance-sampling tables (kernels/cdf.cl, host/stages/cdf.cpp): the same definitions in double
 // precision, summed plainly, for the tests to compare against. Also each texel's probability, for the sampling
 // statistics.
 #pragma once
 #include <vector>
 
-#include "equirect_image.h"
+#include "core/equirect_image.h"
 
 namespace envbake::reference {
 

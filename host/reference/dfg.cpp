@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "conventions.h"
+#include "core/conventions.h"
 
 namespace envbake::reference {
 

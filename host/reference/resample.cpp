@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "conventions.h"
-#include "mean_luminance.h"
-#include "parallel_for.h"
+#include "core/conventions.h"
+#include "core/mean_luminance.h"
+#include "core/parallel_for.h"
 
 namespace envbake::reference {
 

@@ -12,8 +12,8 @@
 #pragma once
 #include <vector>
 
-#include "cube_map.h"
-#include "equirect_image.h"
+#include "core/cube_map.h"
+#include "core/equirect_image.h"
 #include "reference/specular.h"
 
 namespace envbake::reference {

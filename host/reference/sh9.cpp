@@ -1,6 +1,6 @@
 #include "reference/sh9.h"
 
-#include "parallel_for.h"
+#include "core/parallel_for.h"
 
 namespace envbake::reference {
 

@@ -3,12 +3,12 @@
 //   L_lm = sum_s L_s Y_lm(d_s) omega_s,
 //   irradiance(n) = (1 / pi) sum_s L_s max(0, n . d_s) omega_s,
 // d_s the texel centre (turned by the image's yaw), omega_s its exact solid angle. The basis is written out here
-// again, not taken from host/sh9.cpp, so the test compares independent code.
+// again, not taken from host/stages/sh9.cpp, so the test compares independent code.
 #pragma once
 #include <array>
 #include <vector>
 
-#include "equirect_image.h"
+#include "core/equirect_image.h"
 #include "reference/specular.h"
 
 namespace envbake::reference {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "parallel_for.h"
+#include "core/parallel_for.h"
 
 namespace envbake::reference {
 

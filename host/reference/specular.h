@@ -15,10 +15,10 @@
 #include <array>
 #include <vector>
 
-#include "conventions.h"
-#include "cube_map.h"
-#include "equirect_image.h"
-#include "luminance_error.h"
+#include "core/conventions.h"
+#include "core/cube_map.h"
+#include "core/equirect_image.h"
+#include "core/luminance_error.h"
 
 namespace envbake::reference {
 
@@ -49,7 +49,7 @@ std::vector<std::array<double, 3>> prefilteredTexels(const SourceTexels& src, in
 // else about `subset` texels: per face its 4 corners, a stratified set along each edge and a jittered stratified
 // grid of the interior (the same set for a given n).
 std::vector<TexelId> texelSubset(int n, size_t subset, int allBelow = 16);
-// Luminance errors of a baked level at the given texels against their reference values (host/luminance_error.h:
+// Luminance errors of a baked level at the given texels against their reference values (host/core/luminance_error.h:
 // relRMSE, and the worst texel relative to max(Y_true, 1% of the mean Y_true)); worst indexes texels.
 using TexelErrors = LuminanceError;
 TexelErrors compareTexels(const CubeMap& baked, const std::vector<TexelId>& texels,

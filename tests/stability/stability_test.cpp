@@ -14,9 +14,9 @@
 #include <sstream>
 
 #include "../test_support.h"
-#include "conventions.h"
+#include "core/conventions.h"
 #include "reference/specular.h"
-#include "specular.h"
+#include "stages/specular.h"
 
 using namespace envbake;
 using namespace envbake::test;

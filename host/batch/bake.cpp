@@ -1,0 +1,161 @@
+#include "batch/bake.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <unistd.h>
+
+#include "io/atomic_file.h"
+#include "products/cdf_product.h"
+#include "products/dfg_product.h"
+#include "stages/environment.h"
+#include "products/gltf_light_product.h"
+#include "products/irradiance_product.h"
+#include "batch/manifest.h"
+#include "products/preview_product.h"
+#include "core/sha256.h"
+#include "products/specular_product.h"
+#include "core/stopwatch.h"
+
+namespace envbake {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+json statsJson(const Environment& env) {
+  const MapStats& st = env.stats;
+  const SanitiseCounts& c = env.counts;
+  return {{"min_luminance", st.min_luminance},        {"max_luminance", st.max_luminance},
+          {"mean_luminance", st.mean_luminance},      {"max_over_mean", st.max_over_mean},
+          {"dynamic_range_log10", st.dynamic_range_log10}, {"energy", st.energy},
+          {"nonfinite_texels", c.nonfinite()},        {"nan_texels", c.nan_texels},
+          {"posinf_texels", c.posinf_texels},         {"neginf_texels", c.neginf_texels},
+          {"negative_texels", c.negative_texels}};
+}
+
+// What was read: the file (its hash, format, layout and, for a cube, its arrangement) or the procedural spec.
+json sourceJson(const Job& job, const Environment& env) {
+  if (job.input.is_procedural) {
+    const EquirectImage& img = env.image;
+    return {{"path", nullptr}, {"procedural", proceduralJson(job.input.procedural)},
+            {"sha256", sha256Bytes(img.rgb.data(), img.rgb.size() * sizeof(float))},
+            {"sha256_of", "generated float32 RGB texels"},
+            {"spec_sha256", inputContentHash(job.input)},  // what a re-bake compares: the spec, not the rounding
+            {"format", "procedural"}};
+  }
+  const LoadedMap& m = env.source;
+  json in{{"path", job.input.path}, {"sha256", inputContentHash(job.input)}};
+  if (job.input.path.find("{face}") != std::string::npos) in["sha256_of"] = "the six face files' sha256s, +X..-Z";
+  in["format"] = m.file_format;
+  in["layout"] = name(m.layout);
+  if (m.cube_face_size > 0) {
+    in["cube_face_size"] = m.cube_face_size;
+    in["cube_layout"] = m.cube_layout;
+    in["resampled_to"] = "an equirect " + std::to_string(env.image.width) + "x" + std::to_string(env.image.height) +
+                         " (4 x the face size) for the CDFs and a turned cube; the specular and irradiance products "
+                         "read the cube's own texels unless it is turned";
+  }
+  if (job.input.scale != 1.0) in["scale"] = job.input.scale;
+  if (m.envmap != ExrEnvmap::None) in["envmap"] = name(m.envmap);
+  return in;
+}
+
+json inputJson(const Job& job, const Environment& env) {
+  json in = sourceJson(job, env);
+  in["width"] = env.image.width;
+  in["height"] = env.image.height;
+  if (!in.contains("layout")) in["layout"] = "equirect";
+  in["yaw_deg"] = {{"file_convention", env.file_yaw_deg}, {"rotation_deg", job.rotation_deg}};
+  in["stats"] = statsJson(env);
+  return in;
+}
+
+Manifest manifestHeader(const ClRuntime& cl, const JobFile& file, const Job& job, const Environment& env) {
+  Manifest m;
+  m.envbake_version = ENVBAKE_VERSION;
+  m.job = {{"name", job.name},
+           {"settings_sha256", jobSettingsHash(job)},
+           {"job_file", fs::absolute(file.path).lexically_normal().string()},
+           {"rotation_deg", job.rotation_deg},
+           {"cube_size", job.cube_size > 0 ? json(job.cube_size) : json("auto")}};
+  m.input_json = inputJson(job, env);
+  const auto& di = cl.info();
+  m.device = {{"platform", di.platform}, {"name", di.name}, {"type", di.type}, {"version", di.version}};
+  m.products_json = json::object();
+  m.timings_ms = {{job.input.is_procedural ? "generate" : "load", env.read_ms}, {"stats", env.stats_ms}};
+  m.warnings = env.warnings;
+  return m;
+}
+
+// A product's files, section, warnings and timings, into the manifest.
+void add(Manifest& m, const char* product, const ProductResult& r) {
+  m.files.insert(m.files.end(), r.files.begin(), r.files.end());
+  if (!r.section.is_null()) m.products_json[product] = r.section;
+  m.warnings.insert(m.warnings.end(), r.warnings.begin(), r.warnings.end());
+  for (const auto& [name, ms] : r.timings_ms) m.timings_ms[name] = ms;
+}
+
+// A re-bake overwrites the files one by one: the old manifest goes first, so that no manifest ever describes a
+// mixture of old and new files, even if this bake fails half-way.
+void removeManifest(const fs::path& manifest) {
+  if (::unlink(manifest.c_str()) != 0 && errno != ENOENT)
+    throw std::runtime_error(manifest.string() + ": cannot remove the previous bake's manifest: " +
+                             std::strerror(errno));
+}
+
+// Every product the job asks for, in order; the manifest gathers what each returns.
+void bakeProducts(const ProductContext& cx, const BakeRunOptions& run, Manifest& m) {
+  const Job& job = cx.job;
+  std::optional<SpecularProduct> specular;
+  std::optional<IrradianceProduct> irradiance;
+  std::optional<DfgProduct> dfg;
+  if (job.specular) add(m, "specular", (specular = bakeSpecularProduct(cx))->result);
+  if (job.irradiance)
+    add(m, "irradiance", (irradiance = bakeIrradianceProduct(cx, specular ? &specular->source : nullptr))->result);
+  if (specular) specular->source = SpecularSource();  // the device buffers, no longer needed
+  if (job.dfg) add(m, "dfg", (dfg = bakeDfgProduct(cx))->result);
+  if (specular && irradiance)
+    add(m, "gltf_light", bakeGltfLightProduct(cx, irradiance->baked.irradiance, specular->result.files));
+  if (job.cdf) add(m, "cdf", bakeCdfProduct(cx));
+  if (run.preview && (specular || irradiance))
+    add(m, "preview", bakePreviewProduct(cx, specular ? &specular->chain : nullptr,
+                                         irradiance ? &irradiance->baked.cube : nullptr, dfg ? &dfg->lut : nullptr));
+}
+
+}  // namespace
+
+JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress,
+                  const BakeRunOptions& run) {
+  JobResult res;
+  res.name = job.name;
+  const Stopwatch sw;
+  auto stage = [&](const std::string& s) {
+    if (progress) progress(job.name, s);
+  };
+  Manifest m;
+  try {
+    const fs::path dir = fs::path(file.output_dir) / job.name;
+    res.output_dir = dir.string();
+    stage(job.input.is_procedural ? "generate" : "load");
+    const Environment env = resolveEnvironment(&cl, job.input, job.rotation_deg, job.cube_size);
+    m = manifestHeader(cl, file, job, env);
+    removeManifest(dir / "manifest.json");
+    bakeProducts(ProductContext{cl, job, env, dir, stage}, run, m);
+    m.timings_ms["total"] = sw.ms();
+    stage("manifest");
+    fs::create_directories(dir);
+    writeTextAtomically((dir / "manifest.json").string(), manifestJson(m).dump(2) + "\n");
+    res.ok = true;
+  } catch (const std::exception& e) {
+    res.ok = false;
+    res.error = e.what();
+  }
+  res.warnings = m.warnings;
+  res.seconds = sw.seconds();
+  return res;
+}
+
+}  // namespace envbake

@@ -1,0 +1,126 @@
+// The closed choices of a job file, as enums. Each has one spelling, the one job files and manifests use:
+// name(e) prints it, and parseName<E> (for the schema, host/batch/job_schema.cpp, and for reading manifests back) reads it.
+// EnumNames<E>::entries lists every value with its name, in the order error messages list them.
+#pragma once
+#include <array>
+#include <optional>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace envbake {
+
+enum class ImageFormat { Exr, Png, Hdr };
+enum class ExrPixel { Half, Float };
+enum class ExrCompression { None, Rle, Zips, Zip, Piz, Pxr24, B44, B44a, Dwaa, Dwab };  // OpenEXR's own names
+enum class OutputLayout { Faces, Strip, Equirect };
+enum class LdrEncoding { Rgbm, Rgbd };
+// The PNG preset of a job (host/io/ldr_encoding.h); ByEncoding (written "") picks karis for RGBM and babylon for RGBD.
+enum class PngPreset { ByEncoding, Karis, Three, Three16, PlayCanvas, Filament, Babylon, Custom };
+enum class InputLayout { Auto, Equirect, Cross, Strip, Faces };
+enum class ProceduralKind { Sky, Constant, Point };
+enum class SpecularMethod { Auto, Fis, Quadrature };
+// Cutoff: a Hann window at IrradianceSettings::sh_window_cutoff (written as a number in job files).
+enum class ShWindow { None, Auto, Cutoff };
+
+template <class E>
+using EnumEntry = std::pair<E, const char*>;
+template <class E>
+struct EnumNames;
+
+template <>
+struct EnumNames<ImageFormat> {
+  static constexpr std::array<EnumEntry<ImageFormat>, 3> entries{
+      {{ImageFormat::Exr, "exr"}, {ImageFormat::Png, "png"}, {ImageFormat::Hdr, "hdr"}}};
+};
+template <>
+struct EnumNames<ExrPixel> {
+  static constexpr std::array<EnumEntry<ExrPixel>, 2> entries{{{ExrPixel::Half, "half"}, {ExrPixel::Float, "float"}}};
+};
+template <>
+struct EnumNames<ExrCompression> {
+  using C = ExrCompression;
+  static constexpr std::array<EnumEntry<C>, 10> entries{{{C::None, "none"},
+                                                         {C::Rle, "rle"},
+                                                         {C::Zips, "zips"},
+                                                         {C::Zip, "zip"},
+                                                         {C::Piz, "piz"},
+                                                         {C::Pxr24, "pxr24"},
+                                                         {C::B44, "b44"},
+                                                         {C::B44a, "b44a"},
+                                                         {C::Dwaa, "dwaa"},
+                                                         {C::Dwab, "dwab"}}};
+};
+template <>
+struct EnumNames<OutputLayout> {
+  static constexpr std::array<EnumEntry<OutputLayout>, 3> entries{
+      {{OutputLayout::Faces, "faces"}, {OutputLayout::Strip, "strip"}, {OutputLayout::Equirect, "equirect"}}};
+};
+template <>
+struct EnumNames<LdrEncoding> {
+  static constexpr std::array<EnumEntry<LdrEncoding>, 2> entries{
+      {{LdrEncoding::Rgbm, "rgbm"}, {LdrEncoding::Rgbd, "rgbd"}}};
+};
+template <>
+struct EnumNames<PngPreset> {
+  using P = PngPreset;
+  static constexpr std::array<EnumEntry<P>, 8> entries{{{P::ByEncoding, ""},
+                                                        {P::Karis, "karis"},
+                                                        {P::Three, "three"},
+                                                        {P::Three16, "three16"},
+                                                        {P::PlayCanvas, "playcanvas"},
+                                                        {P::Filament, "filament"},
+                                                        {P::Babylon, "babylon"},
+                                                        {P::Custom, "custom"}}};
+};
+template <>
+struct EnumNames<InputLayout> {
+  using L = InputLayout;
+  static constexpr std::array<EnumEntry<L>, 5> entries{
+      {{L::Auto, "auto"}, {L::Equirect, "equirect"}, {L::Cross, "cross"}, {L::Strip, "strip"}, {L::Faces, "faces"}}};
+};
+template <>
+struct EnumNames<ProceduralKind> {
+  static constexpr std::array<EnumEntry<ProceduralKind>, 3> entries{
+      {{ProceduralKind::Sky, "sky"}, {ProceduralKind::Constant, "constant"}, {ProceduralKind::Point, "point"}}};
+};
+template <>
+struct EnumNames<SpecularMethod> {
+  static constexpr std::array<EnumEntry<SpecularMethod>, 3> entries{
+      {{SpecularMethod::Auto, "auto"}, {SpecularMethod::Fis, "fis"}, {SpecularMethod::Quadrature, "quadrature"}}};
+};
+template <>
+struct EnumNames<ShWindow> {
+  static constexpr std::array<EnumEntry<ShWindow>, 3> entries{
+      {{ShWindow::None, "none"}, {ShWindow::Auto, "auto"}, {ShWindow::Cutoff, "cutoff"}}};
+};
+
+template <class E>
+concept NamedEnum = std::is_enum_v<E> && requires { EnumNames<E>::entries; };
+
+// The value's spelling in job files and manifests.
+template <NamedEnum E>
+constexpr const char* name(E e) {
+  for (const auto& [v, n] : EnumNames<E>::entries)
+    if (v == e) return n;
+  return "?";
+}
+
+// Every value of E, in EnumNames order.
+template <NamedEnum E>
+std::vector<E> allValues() {
+  std::vector<E> v;
+  for (const auto& [e, n] : EnumNames<E>::entries) v.push_back(e);
+  return v;
+}
+
+// The value spelt s, or nothing when no value of E is.
+template <NamedEnum E>
+constexpr std::optional<E> parseName(std::string_view s) {
+  for (const auto& [v, n] : EnumNames<E>::entries)
+    if (s == n) return v;
+  return std::nullopt;
+}
+
+}  // namespace envbake

@@ -1,0 +1,59 @@
+#include "core/out_of_memory.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace envbake {
+
+namespace {
+
+// "1.50 GiB", "640 KiB": without allocating.
+void formatBytes(char* out, size_t n, size_t bytes) {
+  const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  double v = double(bytes);
+  int u = 0;
+  while (v >= 1024 && u < 6) v /= 1024, ++u;
+  if (u == 0) std::snprintf(out, n, "%zu bytes", bytes);
+  else std::snprintf(out, n, "%.2f %s", v, units[u]);
+}
+
+}  // namespace
+
+OutOfMemory::OutOfMemory(size_t bytes, Where where, size_t limit) noexcept : bytes_(bytes) {
+  char asked[32], most[32];
+  formatBytes(asked, sizeof asked, bytes);
+  if (where == Where::Host) {
+    std::snprintf(message_, sizeof message_,
+                  "out of memory: an allocation of %s on the host failed (a smaller input or cube_size needs less)",
+                  asked);
+  } else if (limit > 0) {
+    formatBytes(most, sizeof most, limit);
+    std::snprintf(message_, sizeof message_,
+                  "out of device memory: a buffer of %s does not fit (the device's largest buffer is %s; a smaller "
+                  "input or cube_size needs less)",
+                  asked, most);
+  } else {
+    std::snprintf(message_, sizeof message_,
+                  "out of device memory: a buffer of %s could not be allocated (a smaller input or cube_size needs "
+                  "less)",
+                  asked);
+  }
+}
+
+const char* OutOfMemory::what() const noexcept { return message_; }
+
+}  // namespace envbake
+
+// The replaceable allocation functions, as libstdc++ defines them except for the exception thrown. The nothrow,
+// array-nothrow and sized/aligned variants of libstdc++ call these or fail with a plain std::bad_alloc.
+void* operator new(std::size_t bytes) {
+  const std::size_t n = bytes ? bytes : 1;
+  for (;;) {
+    if (void* p = std::malloc(n)) return p;
+    std::new_handler handler = std::get_new_handler();
+    if (!handler) throw envbake::OutOfMemory(bytes, envbake::OutOfMemory::Where::Host);
+    handler();
+  }
+}
+
+void* operator new[](std::size_t bytes) { return ::operator new(bytes); }

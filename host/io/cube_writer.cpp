@@ -1,0 +1,239 @@
+#include "io/cube_writer.h"
+
+#include <ImfChannelList.h>
+#include <ImfCompression.h>
+#include <ImfEnvmapAttribute.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStdIO.h>
+#include <Imath/half.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "io/atomic_file.h"
+#include "core/conventions.h"
+#include "io/cube_layouts.h"
+#include "io/exr_writer.h"
+#include "io/image_writers.h"
+#include "io/ldr_encoding.h"
+
+namespace envbake {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+Imf::Compression exrCompression(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::None: return Imf::NO_COMPRESSION;
+    case ExrCompression::Rle: return Imf::RLE_COMPRESSION;
+    case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
+    case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
+    case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
+    case ExrCompression::Pxr24: return Imf::PXR24_COMPRESSION;
+    case ExrCompression::B44: return Imf::B44_COMPRESSION;
+    case ExrCompression::B44a: return Imf::B44A_COMPRESSION;
+    case ExrCompression::Dwaa: return Imf::DWAA_COMPRESSION;
+    case ExrCompression::Dwab: return Imf::DWAB_COMPRESSION;
+  }
+  return Imf::ZIP_COMPRESSION;
+}
+
+// The preset a PNG format asks for: custom, a named one, or by encoding (karis for RGBM, babylon for RGBD), with
+// the format's range and gamma where it gives them (an auto range is set per product, productPreset).
+LdrPreset presetFor(const OutputFormat& f) {
+  if (f.preset == PngPreset::Custom)
+    return ldrCustomPreset(f.encoding, f.range > 0 ? f.range : 1.0, f.gamma > 0 ? f.gamma : 1.0);
+  const PngPreset byEncoding = f.encoding == LdrEncoding::Rgbd ? PngPreset::Babylon : PngPreset::Karis;
+  LdrPreset p = ldrPreset(f.preset == PngPreset::ByEncoding ? byEncoding : f.preset);
+  if (f.range > 0) p.range = f.range;
+  if (f.gamma > 0) p.gamma = f.gamma;
+  return p;
+}
+
+}  // namespace
+
+size_t writeExrCubeStrip(const std::string& path, const CubeMap& cube, const ExrSettings& s) {
+  int w = 0, h = 0;
+  std::vector<float> rgb = layoutFromCube(cube, CubeLayout::ExrCubeStrip, &w, &h);
+  size_t clamped = 0;
+  const bool half = s.pixel == ExrPixel::Half;
+  for (size_t t = 0; t < rgb.size(); ++t) {
+    if (!std::isfinite(rgb[t]))
+      throw std::runtime_error(path + ": texel " + std::to_string(t / 3) + " is not finite (internal error)");
+    if (half && rgb[t] > kHalfMax) {
+      rgb[t] = kHalfMax;
+      ++clamped;
+    }
+  }
+  std::string bytes;
+  try {
+    Imf::Header header(w, h);
+    header.compression() = exrCompression(s.compression);
+    Imf::addEnvmap(header, Imf::ENVMAP_CUBE);
+    const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
+    for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));
+    std::vector<Imath::half> hv;
+    Imf::FrameBuffer fb;
+    if (half) {
+      hv.resize(rgb.size());
+      for (size_t t = 0; t < rgb.size(); ++t) hv[t] = Imath::half(rgb[t]);
+      for (int c = 0; c < 3; ++c)
+        fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B",
+                  Imf::Slice(Imf::HALF, reinterpret_cast<char*>(hv.data() + c), 3 * sizeof(Imath::half),
+                             3 * sizeof(Imath::half) * w));
+    } else {
+      for (int c = 0; c < 3; ++c)
+        fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B",
+                  Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgb.data() + c), 3 * sizeof(float),
+                             3 * sizeof(float) * w));
+    }
+    // Encoded in memory (Imf::StdOSStream), written by writeFileAtomically: I/O errors carry the OS's reason.
+    Imf::StdOSStream memory;
+    {
+      Imf::OutputFile file(memory, header);
+      file.setFrameBuffer(fb);
+      file.writePixels(h);
+    }
+    bytes = memory.str();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot encode the OpenEXR cube map: " + e.what());
+  }
+  writeFileAtomically(path, bytes);
+  return clamped;
+}
+
+namespace {
+
+// One file's image: its name suffix, its face ("" for a lat-long), and its texels.
+struct Image {
+  std::string name, face;
+  int width, height;
+  std::vector<float> rgb;
+};
+
+// The images of the faces and equirect layouts: six faces, or one lat-long 4N x 2N.
+std::vector<Image> layoutImages(const CubeMap& cube, OutputLayout layout) {
+  std::vector<Image> images;
+  if (layout == OutputLayout::Faces) {
+    for (int face = 0; face < 6; ++face) {
+      const float* p = cube.at(face, 0, 0);
+      images.push_back({std::string(faceFileSuffix(face)), std::string(faceName(face)), cube.size, cube.size,
+                        std::vector<float>(p, p + size_t(cube.size) * cube.size * 3)});
+    }
+  } else if (layout == OutputLayout::Equirect) {
+    const EquirectImage e = cubeToEquirect(cube, 4 * cube.size);
+    images.push_back({"equirect", "", e.width, e.height, e.rgb});
+  }
+  return images;
+}
+
+// Where a product's files go and what they report.
+struct ProductSink {
+  const fs::path& dir;
+  json& files;
+  std::vector<std::string>& warnings;
+};
+
+// The strip layout (EXR only, the schema says so): one OpenEXR cube-map file.
+void writeStrip(const ProductSink& out, const std::string& prefix, const CubeMap& cube, const OutputFormat& f,
+                const json& entry) {
+  const std::string rel = prefix + "cube." + name(f.format);
+  const size_t clamped = writeExrCubeStrip((out.dir / rel).string(), cube, f.exr);
+  json e = entry;
+  e.update({{"path", rel}, {"layout", name(OutputLayout::Strip)}, {"width", cube.size}, {"height", 6 * cube.size},
+            {"faces", "OpenEXR envmap=cube: +X, -X, +Y, -Y, +Z, -Z stacked vertically, OpenEXR's orientation"},
+            {"format", name(ImageFormat::Exr)}, {"pixel", name(f.exr.pixel)}, {"compression", name(f.exr.compression)},
+            {"channels", "RGB"}, {"encoding", "linear"}, {"clamped_values", clamped}});
+  out.files.push_back(e);
+  if (clamped) out.warnings.push_back(rel + ": " + std::to_string(clamped) + " values above 65504 clamped in half EXR");
+}
+
+// PNG: one range for the whole product, so that its files decode alike; auto picks it from the largest value.
+LdrPreset productPreset(const OutputFormat& f, const std::vector<Image>& images) {
+  LdrPreset preset = presetFor(f);
+  if (f.range < 0) {
+    double mx = 0;
+    for (const Image& im : images)
+      for (float v : im.rgb) mx = std::max(mx, double(v));
+    preset.range = autoRange(ldrRangeNeeded(preset, mx), f.range_cap);
+  }
+  return preset;
+}
+
+void writeExrImage(const ProductSink& out, const std::string& rel, const Image& im, const ExrSettings& s, json& e) {
+  const ExrWriteResult w = writeExrRgb((out.dir / rel).string(), im.width, im.height, im.rgb.data(), s);
+  e.update({{"pixel", name(s.pixel)}, {"compression", name(s.compression)}, {"channels", "RGB"},
+            {"encoding", "linear"}, {"clamped_values", w.clamped_values}});
+  if (w.clamped_values)
+    out.warnings.push_back(rel + ": " + std::to_string(w.clamped_values) +
+                           " channel values above the half-float maximum were clamped to 65504 (use pixel: float "
+                           "to keep them)");
+}
+
+void writeHdrImage(const ProductSink& out, const std::string& rel, const Image& im, json& e) {
+  writeRadianceHdr((out.dir / rel).string(), im.width, im.height, im.rgb.data());
+  e.update({{"pixel", "rgbe"}, {"channels", "RGB"}, {"encoding", "Radiance RGBE, linear"}});
+}
+
+void writePngImage(const ProductSink& out, const std::string& rel, const Image& im, const LdrPreset& preset, json& e) {
+  const LdrEncoded enc = encodeLdr(im.rgb.data(), size_t(im.width) * im.height, preset);
+  writePngRgba8((out.dir / rel).string(), im.width, im.height, enc.rgba.data());
+  e.update({{"pixel", "uint8"},
+            {"channels", "RGBA (alpha unassociated: it is M or D, not coverage)"},
+            {"encoding", name(preset.encoding)},
+            {"preset", preset.name},
+            {"range", preset.range},
+            {"gamma", preset.gamma},
+            {"decode", ldrDecodeFormula(preset)},
+            {"clipped_texels", enc.clipped_texels},
+            {"energy_lost_fraction", enc.energy_lost_fraction}});
+  if (enc.clipped_texels) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s: %zu texels above the %s range %g were clipped (%.3g%% of the energy lost)",
+                  rel.c_str(), enc.clipped_texels, preset.name.c_str(), preset.range, 100 * enc.energy_lost_fraction);
+    out.warnings.push_back(buf);
+  }
+}
+
+// The faces and equirect layouts: a file per image, each listed with what decodes it.
+void writeImages(const ProductSink& out, const std::string& prefix, const CubeMap& cube, const OutputFormat& f,
+                 const json& entry) {
+  const std::vector<Image> images = layoutImages(cube, f.layout);
+  const LdrPreset preset = f.format == ImageFormat::Png ? productPreset(f, images) : LdrPreset{};
+  for (const Image& im : images) {
+    const std::string rel = prefix + im.name + "." + name(f.format);
+    json e = entry;
+    e["path"] = rel;
+    if (!im.face.empty()) e["face"] = im.face;
+    e["layout"] = name(f.layout);
+    e["width"] = im.width;
+    e["height"] = im.height;
+    e["format"] = name(f.format);
+    switch (f.format) {
+      case ImageFormat::Exr: writeExrImage(out, rel, im, f.exr, e); break;
+      case ImageFormat::Hdr: writeHdrImage(out, rel, im, e); break;
+      case ImageFormat::Png: writePngImage(out, rel, im, preset, e); break;
+    }
+    out.files.push_back(e);
+  }
+}
+
+}  // namespace
+
+void writeCubeProduct(const fs::path& outDir, const std::string& prefix, const CubeMap& cube,
+                      const std::vector<OutputFormat>& formats, const json& entry, json& files,
+                      std::vector<std::string>& warnings) {
+  const ProductSink out{outDir, files, warnings};
+  for (const OutputFormat& f : formats) {
+    if (f.layout == OutputLayout::Strip) writeStrip(out, prefix, cube, f, entry);
+    else writeImages(out, prefix, cube, f, entry);
+  }
+}
+
+}  // namespace envbake

@@ -1,0 +1,268 @@
+#include "io/map_loader.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "io/cube_layouts.h"
+#include "io/file_reading.h"
+
+namespace envbake {
+
+std::optional<InputLayout> guessLayout(int width, int height, ExrEnvmap envmap) {
+  if (envmap == ExrEnvmap::Latlong) return InputLayout::Equirect;
+  if (envmap == ExrEnvmap::Cube) return InputLayout::Strip;
+  if (width == 2 * height) return InputLayout::Equirect;
+  if (width * 3 == height * 4 || width * 4 == height * 3) return InputLayout::Cross;
+  if (height == 6 * width || width == 6 * height) return InputLayout::Strip;
+  return std::nullopt;
+}
+
+const char* layoutGuessName(const std::optional<InputLayout>& guess) { return guess ? name(*guess) : "unknown"; }
+
+SanitiseCounts sanitise(std::vector<float>& rgb) {
+  SanitiseCounts c;
+  float maxFinite = 0.0f;
+  for (float v : rgb)
+    if (std::isfinite(v)) maxFinite = std::max(maxFinite, v);
+  for (size_t t = 0; t + 2 < rgb.size(); t += 3) {
+    bool nan = false, pinf = false, ninf = false, neg = false;
+    for (int ch = 0; ch < 3; ++ch) {
+      float& v = rgb[t + ch];
+      if (std::isnan(v)) {
+        nan = true;
+        v = 0.0f;
+      } else if (std::isinf(v)) {
+        (v > 0 ? pinf : ninf) = true;
+        v = v > 0 ? maxFinite : 0.0f;
+      } else if (v < 0.0f) {
+        neg = true;
+        v = 0.0f;
+      }
+    }
+    c.nan_texels += nan;
+    c.posinf_texels += pinf;
+    c.neginf_texels += ninf;
+    c.negative_texels += (neg && !nan && !pinf && !ninf);
+  }
+  return c;
+}
+
+namespace {
+
+struct RawImage {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> rgb;
+  std::string format;
+  ExrEnvmap envmap = ExrEnvmap::None;
+  std::vector<std::string> warnings;
+};
+
+// Refuses, before anything is allocated, an image whose header declares more than the documented limit.
+void checkDeclaredSize(const std::string& path, int width, int height) {
+  const size_t texels = size_t(width) * size_t(height);
+  if (width <= kMaxInputSide && height <= kMaxInputSide && texels <= kMaxInputTexels) return;
+  throw MapError(path + ": its header declares " + std::to_string(width) + "x" + std::to_string(height) + " (" +
+                 std::to_string(texels) + " texels), over envbake's input limit of " + std::to_string(kMaxInputSide) +
+                 " texels a side and " + std::to_string(kMaxInputTexels) + " texels in all; nothing was read");
+}
+
+// The first subimage, mip level 0, the first three channels (one channel is read as grey; alpha is ignored), in
+// strips of rows (of whole tiles in a tiled file), so that a 4096x2048 map costs its own size and little more.
+// LDR formats are sRGB-decoded to linear.
+RawImage readImage(const std::string& path) {
+  if (const std::string why = unreadableReason(path); !why.empty()) throw MapError(path + ": cannot read: " + why);
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    std::string err = OIIO::geterror();
+    throw MapError(path + ": cannot read: " + (err.empty() ? "unknown format or unreadable file" : err));
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  RawImage r;
+  r.format = in->format_name();
+  r.channels = spec.nchannels;
+  const std::string texfmt = spec.get_string_attribute("textureformat");
+  if (texfmt == "LatLong Environment") r.envmap = ExrEnvmap::Latlong;
+  else if (texfmt == "CubeFace Environment") r.envmap = ExrEnvmap::Cube;
+  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
+    throw MapError(path + ": image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
+                   std::to_string(spec.nchannels) + " channels, too small for an environment");
+  checkDeclaredSize(path, spec.width, spec.height);
+  r.width = spec.width;
+  r.height = spec.height;
+  r.rgb.assign(size_t(r.width) * r.height * 3, 0.0f);
+  const int nread = std::min(spec.nchannels, 3);
+  const bool tiled = spec.tile_width > 0 && spec.tile_height > 0;
+  const int strip = tiled ? spec.tile_height * std::max(1, 64 / spec.tile_height) : 64;
+  std::vector<float> buf(size_t(r.width) * strip * nread);
+  for (int y0 = 0; y0 < r.height; y0 += strip) {
+    const int y1 = std::min(r.height, y0 + strip);
+    const bool ok = tiled ? in->read_tiles(0, 0, spec.x, spec.x + spec.width, spec.y + y0, spec.y + y1, spec.z,
+                                           spec.z + std::max(1, spec.depth), 0, nread, OIIO::TypeDesc::FLOAT, buf.data())
+                          : in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nread, OIIO::TypeDesc::FLOAT,
+                                               buf.data());
+    if (!ok) throw MapError(path + ": cannot decode pixels: " + in->geterror());
+    const size_t first = size_t(y0) * r.width, count = size_t(y1 - y0) * r.width;
+    for (size_t t = 0; t < count; ++t)
+      for (int ch = 0; ch < 3; ++ch) r.rgb[(first + t) * 3 + ch] = buf[t * nread + (nread == 3 ? ch : 0)];
+  }
+  // Some readers (JPEG, TIFF) hand back a truncated file's missing part as grey and only leave a message.
+  if (const std::string err = in->geterror(); !err.empty()) throw MapError(path + ": cannot decode pixels: " + err);
+  if (nread == 2) r.warnings.push_back(path + ": 2 channels; the first is read as grey");
+  if (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16) {
+    // OpenImageIO returns LDR formats as encoded values; decode sRGB to linear (docs/conventions.md).
+    const std::string cs = spec.get_string_attribute("oiio:ColorSpace");
+    if (cs != "Linear" && cs != "linear")
+      for (float& v : r.rgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+  }
+  return r;
+}
+
+void warnCounts(const std::string& what, const SanitiseCounts& c, std::vector<std::string>& w) {
+  if (c.nan_texels) w.push_back(what + ": " + std::to_string(c.nan_texels) + " NaN texels set to 0");
+  if (c.posinf_texels)
+    w.push_back(what + ": " + std::to_string(c.posinf_texels) + " +Inf texels set to the largest finite value");
+  if (c.neginf_texels) w.push_back(what + ": " + std::to_string(c.neginf_texels) + " -Inf texels set to 0");
+  if (c.negative_texels)
+    w.push_back(what + ": " + std::to_string(c.negative_texels) + " texels with negative values set to 0");
+}
+
+void addCounts(SanitiseCounts& a, const SanitiseCounts& b) {
+  a.nan_texels += b.nan_texels;
+  a.posinf_texels += b.posinf_texels;
+  a.neginf_texels += b.neginf_texels;
+  a.negative_texels += b.negative_texels;
+}
+
+const char* const kFaceNames[][6] = {{"px", "nx", "py", "ny", "pz", "nz"},
+                                     {"posx", "negx", "posy", "negy", "posz", "negz"},
+                                     {"+x", "-x", "+y", "-y", "+z", "-z"},
+                                     {"right", "left", "top", "bottom", "front", "back"}};
+
+std::string facePath(const std::string& pattern, const char* face) {
+  std::string p = pattern;
+  const size_t at = p.find("{face}");
+  return p.replace(at, 6, face);
+}
+
+}  // namespace
+
+std::vector<std::string> facePaths(const std::string& pattern) {
+  std::string tried;
+  for (const auto& scheme : kFaceNames) {
+    std::vector<std::string> paths;
+    bool all = true;
+    for (const char* f : scheme) {
+      paths.push_back(facePath(pattern, f));
+      std::error_code ec;
+      all &= std::filesystem::is_regular_file(paths.back(), ec);
+    }
+    if (all) return paths;
+    tried += (tried.empty() ? "" : ", ") + std::string(scheme[0]) + "..." + scheme[5];
+  }
+  throw MapError(pattern + ": no complete set of six face files (tried {face} = " + tried + ")");
+}
+
+namespace {
+
+// Six square face files of one size, by a {face} pattern, into a cube.
+CubeMap readFaceFiles(const std::string& pattern, LoadedMap& out) {
+  CubeMap cube;
+  const std::vector<std::string> paths = facePaths(pattern);
+  for (int f = 0; f < 6; ++f) {
+    RawImage r = readImage(paths[f]);
+    if (r.width != r.height) throw MapError(paths[f] + ": a face must be square, got " + std::to_string(r.width) +
+                                            "x" + std::to_string(r.height));
+    if (f == 0) {
+      cube = CubeMap(r.width);
+      out.file_format = r.format;
+      out.channels = r.channels;
+    } else if (r.width != cube.size) {
+      throw MapError(paths[f] + ": face is " + std::to_string(r.width) + " wide, " + paths[0] + " is " +
+                     std::to_string(cube.size));
+    }
+    const SanitiseCounts c = sanitise(r.rgb);
+    warnCounts(paths[f], c, out.warnings);
+    addCounts(out.counts, c);
+    for (auto& w : r.warnings) out.warnings.push_back(w);
+    std::copy(r.rgb.begin(), r.rgb.end(), cube.at(f, 0, 0));
+  }
+  out.layout = InputLayout::Faces;
+  out.layout_guess = InputLayout::Faces;
+  out.cube_layout = "six files " + paths[0] + " ... " + paths[5] + ", each in docs/conventions.md orientation";
+  return cube;
+}
+
+// A cross (4:3 or 3:4) or a strip (1:6 or 6:1) into a cube.
+CubeMap readCubeLayout(const std::string& path, const RawImage& r, InputLayout layout, LoadedMap& out) {
+  const bool cross = layout == InputLayout::Cross;
+  CubeLayout cl;
+  if (cross && r.width * 3 == r.height * 4) cl = CubeLayout::HorizontalCross;
+  else if (cross && r.width * 4 == r.height * 3) cl = CubeLayout::VerticalCross;
+  else if (!cross && r.height == 6 * r.width) cl = CubeLayout::VerticalStrip;
+  else if (!cross && r.width == 6 * r.height) cl = CubeLayout::HorizontalStrip;
+  else
+    throw MapError(path + ": " + std::to_string(r.width) + "x" + std::to_string(r.height) + " is not a " +
+                   name(layout) + " (a cross is 4:3 or 3:4, a strip 1:6 or 6:1)");
+  out.cube_layout = cubeLayoutName(cl);
+  try {
+    return cubeFromLayout(r.rgb, r.width, r.height, cl);
+  } catch (const std::exception& e) {
+    throw MapError(path + ": " + e.what());
+  }
+}
+
+// One image file in the layout asked for (or guessed): an equirect into out.image, a cube layout into the cube
+// returned (empty for an equirect).
+CubeMap readSingleFile(const std::string& path, InputLayout asked, LoadedMap& out) {
+  RawImage r = readImage(path);
+  out.file_format = r.format;
+  out.channels = r.channels;
+  out.envmap = r.envmap;
+  out.warnings = r.warnings;
+  out.layout_guess = guessLayout(r.width, r.height, r.envmap);
+  const std::optional<InputLayout> layout = asked == InputLayout::Auto ? out.layout_guess : asked;
+  if (layout) out.layout = *layout;
+  out.counts = sanitise(r.rgb);
+  warnCounts(path, out.counts, out.warnings);
+  const std::string size = std::to_string(r.width) + "x" + std::to_string(r.height);
+  if (layout == InputLayout::Cross || layout == InputLayout::Strip) return readCubeLayout(path, r, *layout, out);
+  if (layout != InputLayout::Equirect)
+    throw MapError(path + ": cannot tell the layout of a " + size +
+                   " image (2:1 equirect, 4:3 or 3:4 cross, 1:6 or 6:1 strip, or a {face} pattern); set it");
+  if (r.width != 2 * r.height)
+    throw MapError(path + ": an equirect map is 2:1, this one is " + size + " (set the input's layout)");
+  out.image.width = r.width;
+  out.image.height = r.height;
+  out.image.rgb = std::move(r.rgb);
+  // OpenEXR's latlong puts +Z at the centre column (u_ours = u_exr + 0.25): a turn of -90 degrees about +Y.
+  if (out.envmap == ExrEnvmap::Latlong) out.image.yaw_deg = -90.0;
+  return CubeMap();
+}
+
+}  // namespace
+
+LoadedMap loadMap(const std::string& path, const LoadOptions& opt) {
+  LoadedMap out;
+  const bool pattern = path.find("{face}") != std::string::npos;
+  if (!pattern && opt.layout == InputLayout::Faces)
+    throw MapError(path + ": layout faces needs a path pattern with {face} (e.g. maps/sky_{face}.hdr)");
+  CubeMap cube = pattern ? readFaceFiles(path, out) : readSingleFile(path, opt.layout, out);
+  if (cube.size > 0) {
+    // Products that need an equirect (the CDFs, a rotated cube) read one four times the face size wide; the
+    // specular and irradiance products read the cube itself (host/stages/specular.h, native).
+    out.cube_face_size = cube.size;
+    if (opt.scale != 1.0)
+      for (float& v : cube.rgb) v = float(v * opt.scale);
+    out.image = cubeToEquirect(cube, 4 * cube.size);
+    out.cube = std::move(cube);
+  } else if (opt.scale != 1.0) {
+    for (float& v : out.image.rgb) v = float(v * opt.scale);
+  }
+  return out;
+}
+
+}  // namespace envbake

@@ -1,0 +1,102 @@
+#include "products/specular_product.h"
+
+#include <mutex>
+
+#include "io/cube_writer.h"
+#include "gpu/opencl_runtime.h"
+#include "core/stopwatch.h"
+
+namespace envbake {
+
+using json = nlohmann::ordered_json;
+
+namespace {
+
+json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain& chain) {
+  const LevelPlan& p = lv.plan;
+  json j{{"level", p.level}, {"face_size", p.face_size}, {"roughness", p.roughness}, {"alpha", p.alpha},
+         {"method", name(p.method)}};
+  if (p.method == LevelMethod::Footprint) {
+    const double e = cubeEnergy(lv.cube);
+    j["method_detail"] = chain.level0_method;
+    j["samples"] = nullptr;
+    j["source_refinement"] = chain.resample.refine;
+    j["error"] = {{"energy_relative_error", st.energy > 0 ? e / st.energy - 1.0 : 0.0},
+                  {"note", "against the brute-force box filter: measured by tests/resample_test.cpp"}};
+  } else {
+    if (p.method == LevelMethod::Fis) {
+      j["method_detail"] = "filtered importance sampling of the remainder's pyramid + exact bright texels";
+      j["samples"] = p.samples;
+      j["lod_bias"] = p.lod_bias;
+    } else {
+      j["method_detail"] = "quadrature over every texel of one pyramid level of the remainder + exact bright texels";
+      j["samples"] = 6 * p.quadrature_face_size * p.quadrature_face_size;
+      j["quadrature_face_size"] = p.quadrature_face_size;
+    }
+    j["error"] = {{"estimated_rel_rmse", p.estimated_error}, {"basis", p.why}};
+  }
+  j["kernel_ms"] = lv.kernel_ms;
+  return j;
+}
+
+json cubeSizeJson(const ProductContext& cx) {
+  json j{{"face_size", cx.env.cube_size},
+         {"requested", cx.job.cube_size > 0 ? json(cx.job.cube_size) : json("auto")}};
+  if (cx.env.cube_size_rule != CubeSizeRule::Requested) j["rule"] = cubeSizeRuleText(cx.env);
+  return j;
+}
+
+json brightJson(const BrightSplitSummary& b) {
+  return {{"count", b.texels},
+          {"threshold_luminance", b.threshold},
+          {"threshold_over_mean", b.threshold_over_mean},
+          {"energy_fraction", b.energy_fraction},
+          {"remainder_max_over_mean", b.remainder_max_over_mean},
+          {"remainder_cv", b.remainder_cv},
+          {"note", "texels above the threshold are integrated exactly as points on every level k >= 1; "
+                   "the remainder (capped at the threshold) is filtered"}};
+}
+
+json sectionJson(const ProductContext& cx, const SpecularChain& chain, const json& levels) {
+  return {{"cube_size", cubeSizeJson(cx)},
+          {"level_count", chain.levels.size()},
+          {"roughness_mapping", "level k of K: perceptual roughness k/(K-1), alpha = roughness^2, face size N0 >> k"},
+          {"texel_value", "split-sum GGX prefiltered radiance with n = v = R (docs/conventions.md)"},
+          {"error_target", cx.job.specular_settings.error_target},
+          {"bright_texels", brightJson(chain.bright)},
+          {"levels", levels}};
+}
+
+}  // namespace
+
+SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
+  SpecularProduct out;
+  const SpecularSettings& s = cx.job.specular_settings;
+  const int n0 = cx.env.cube_size;
+  Stopwatch sw;
+  cx.say("specular");
+  {
+    std::lock_guard lock(cx.cl.deviceMutex());
+    out.source = prepareSpecularSource(cx.cl, cx.env.image, n0, brightThresholdOverMean(), maxBrightTexels(),
+                                       cx.env.inputCube());
+    out.chain = bakeSpecularChain(cx.cl, out.source, s);
+  }
+  out.result.timings_ms.push_back({"specular", sw.lapMs()});
+  cx.say("write");
+  std::filesystem::create_directories(cx.dir / "specular");
+  json files = json::array(), levels = json::array();
+  for (const SpecularLevel& lv : out.chain.levels) {
+    requireFinite(lv.cube.rgb, "specular level " + std::to_string(lv.plan.level));
+    writeCubeProduct(cx.dir, "specular/m" + std::to_string(lv.plan.level) + "_", lv.cube, cx.job.formats,
+                     {{"product", "specular"}, {"level", lv.plan.level}, {"roughness", lv.plan.roughness},
+                      {"alpha", lv.plan.alpha}},
+                     files, out.result.warnings);
+    levels.push_back(levelJson(lv, cx.env.stats, out.chain));
+  }
+  out.result.timings_ms.push_back({"write", sw.lapMs()});
+  out.result.addFiles(files);
+  out.result.section = sectionJson(cx, out.chain, levels);
+  return out;
+}
+
+}  // namespace envbake

@@ -1,0 +1,18 @@
+// The specular product: the GGX-prefiltered chain (host/stages/specular.h), its files in every format of the job
+// (specular/m<k>_...), and its manifest section (the cube size and its rule, the bright-texel split, and per
+// level its roughness, method, samples and error).
+#pragma once
+#include "products/product.h"
+#include "stages/specular.h"
+
+namespace envbake {
+
+struct SpecularProduct {
+  ProductResult result;
+  SpecularSource source;  // the prepared source, which the irradiance product reuses
+  SpecularChain chain;    // the levels, which the preview shows
+};
+
+SpecularProduct bakeSpecularProduct(const ProductContext& cx);
+
+}  // namespace envbake

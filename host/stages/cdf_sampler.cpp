@@ -1,0 +1,148 @@
+#include "stages/cdf_sampler.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "io/file_reading.h"
+
+namespace envbake {
+
+namespace {
+
+template <class T>
+std::vector<T> readLittleEndian(const std::string& bytes, size_t offset, size_t count, const std::string& path) {
+  if (offset + count * sizeof(T) > bytes.size()) throw std::runtime_error(path + ": array runs past the end of the file");
+  std::vector<T> v(count);
+  std::memcpy(v.data(), bytes.data() + offset, count * sizeof(T));
+  if constexpr (std::endian::native == std::endian::big)
+    for (T& x : v) {
+      auto* p = reinterpret_cast<unsigned char*>(&x);
+      std::reverse(p, p + sizeof(T));
+    }
+  return v;
+}
+
+template <class T>
+std::vector<T> readExr(const std::string& path, OIIO::TypeDesc type, int& rows, int& cols) {
+  if (const std::string why = unreadableReason(path); !why.empty()) throw std::runtime_error(path + ": cannot read: " + why);
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw std::runtime_error(path + ": cannot read: " + OIIO::geterror());
+  const OIIO::ImageSpec& s = in->spec();
+  rows = s.height;
+  cols = s.width;
+  std::vector<T> v(size_t(rows) * cols);
+  if (!in->read_image(0, 0, 0, 1, type, v.data())) throw std::runtime_error(path + ": cannot decode: " + in->geterror());
+  return v;
+}
+
+// The index k with cdf[k] <= u < cdf[k + 1] among cdf[0..n], skipping empty intervals.
+int findInterval(const float* cdf, int n, double u) {
+  const float* it = std::upper_bound(cdf, cdf + n + 1, float(u));
+  return std::clamp(int(it - cdf) - 1, 0, n - 1);
+}
+
+}  // namespace
+
+void EnvironmentSampler::check(const std::string& where) const {
+  if (w_ < 1 || h_ < 1 || conditional_.size() != size_t(h_) * (w_ + 1) || marginal_.size() != size_t(h_) + 1)
+    throw std::runtime_error(where + ": the tables' shapes do not agree");
+  if (!alias_index_.empty() && (alias_index_.size() != size_t(w_) * h_ || alias_probability_.size() != alias_index_.size()))
+    throw std::runtime_error(where + ": the alias table's shape does not match the grid");
+}
+
+EnvironmentSampler EnvironmentSampler::fromBinary(const std::string& path) {
+  const std::string bytes = readFileBytes(path);
+  if (bytes.size() < 12 || bytes.compare(0, 8, "ENVBKCDF") != 0)
+    throw std::runtime_error(path + ": not an envbake CDF file (no ENVBKCDF magic)");
+  const uint32_t len = readLittleEndian<uint32_t>(bytes, 8, 1, path)[0];
+  if (12 + size_t(len) > bytes.size()) throw std::runtime_error(path + ": header runs past the end of the file");
+  const auto header = nlohmann::json::parse(bytes.substr(12, len));
+  EnvironmentSampler s;
+  s.w_ = header.at("width");
+  s.h_ = header.at("height");
+  for (const auto& a : header.at("arrays")) {
+    const std::string name = a.at("name");
+    const size_t count = size_t(a.at("shape")[0].get<int>()) * a.at("shape")[1].get<int>();
+    const size_t off = a.at("offset");
+    if (name == "conditional") s.conditional_ = readLittleEndian<float>(bytes, off, count, path);
+    else if (name == "marginal") s.marginal_ = readLittleEndian<float>(bytes, off, count, path);
+    else if (name == "alias_probability") s.alias_probability_ = readLittleEndian<float>(bytes, off, count, path);
+    else if (name == "alias_index") s.alias_index_ = readLittleEndian<uint32_t>(bytes, off, count, path);
+  }
+  s.check(path);
+  return s;
+}
+
+EnvironmentSampler EnvironmentSampler::fromExr(const std::string& conditional, const std::string& marginal,
+                                               const std::string& aliasProbability, const std::string& aliasIndex) {
+  EnvironmentSampler s;
+  int rows = 0, cols = 0, r2 = 0, c2 = 0;
+  s.conditional_ = readExr<float>(conditional, OIIO::TypeDesc::FLOAT, rows, cols);
+  s.marginal_ = readExr<float>(marginal, OIIO::TypeDesc::FLOAT, r2, c2);
+  s.h_ = rows;
+  s.w_ = cols - 1;
+  if (!aliasProbability.empty()) {
+    s.alias_probability_ = readExr<float>(aliasProbability, OIIO::TypeDesc::FLOAT, r2, c2);
+    s.alias_index_ = readExr<uint32_t>(aliasIndex, OIIO::TypeDesc::UINT32, r2, c2);
+  }
+  s.check(conditional);
+  return s;
+}
+
+double EnvironmentSampler::pdfUv(int i, int j) const {
+  const float* c = &conditional_[size_t(j) * (w_ + 1)];
+  return double(h_) * (double(marginal_[j + 1]) - marginal_[j]) * double(w_) * (double(c[i + 1]) - c[i]);
+}
+
+EnvironmentSampler::Sample EnvironmentSampler::at(int i, int j, double du, double dv) const {
+  const double u = (i + du) / w_, v = (j + dv) / h_;
+  const double theta = kPi * v, phi = 2.0 * kPi * u - kPi, st = std::sin(theta);
+  Sample s;
+  s.dir = {st * std::cos(phi), std::cos(theta), st * std::sin(phi)};
+  s.pdf = st > 0 ? pdfUv(i, j) / (2.0 * kPi * kPi * st) : 0.0;
+  return s;
+}
+
+EnvironmentSampler::Sample EnvironmentSampler::sample(double u1, double u2) const {
+  const int j = findInterval(marginal_.data(), h_, u2);
+  const double m0 = marginal_[j], m1 = marginal_[j + 1];
+  const double dv = m1 > m0 ? std::clamp((u2 - m0) / (m1 - m0), 0.0, 1.0) : 0.5;
+  const float* c = &conditional_[size_t(j) * (w_ + 1)];
+  const int i = findInterval(c, w_, u1);
+  const double du = c[i + 1] > c[i] ? std::clamp((u1 - c[i]) / (double(c[i + 1]) - c[i]), 0.0, 1.0) : 0.5;
+  return at(i, j, du, dv);
+}
+
+EnvironmentSampler::Sample EnvironmentSampler::sampleAlias(double u1, double u2) const {
+  if (alias_index_.empty()) throw std::runtime_error("sampleAlias: these tables have no alias table");
+  const size_t n = alias_index_.size();
+  const double x = u1 * double(n);
+  size_t k = std::min(size_t(x), n - 1);
+  double f = std::clamp(x - double(k), 0.0, 1.0);
+  const double q = alias_probability_[k];
+  if (f < q) f = f / q;
+  else {
+    f = q < 1 ? (f - q) / (1.0 - q) : f;
+    k = alias_index_[k];
+  }
+  return at(int(k % w_), int(k / w_), f, u2);
+}
+
+double EnvironmentSampler::pdf(Vec3 d) const {
+  const double len = glm::length(d);
+  if (!(len > 0)) return 0;
+  d = (1.0 / len) * d;
+  const double st = std::sqrt(d.x * d.x + d.z * d.z);
+  if (st <= 0) return 0;
+  const UV uv = directionToEquirect(d);
+  const int i = std::clamp(int(uv.u * w_), 0, w_ - 1), j = std::clamp(int(uv.v * h_), 0, h_ - 1);
+  return pdfUv(i, j) / (2.0 * kPi * kPi * st);
+}
+
+}  // namespace envbake

@@ -1,0 +1,222 @@
+#include "stages/specular.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/conventions.h"
+#include "stages/cube_pyramid.h"
+#include "stages/cube_resample.h"
+#include "core/ggx_sampling.h"
+#include "core/stopwatch.h"
+
+namespace envbake {
+
+int specularLevelCount(int cubeSize, int minFaceSize) {
+  int k = 1;
+  for (int n = cubeSize; n / 2 >= std::max(minFaceSize, 1); n /= 2) ++k;
+  return k;
+}
+
+int autoCubeSize(int sourceWidth) {
+  int n = 1;
+  while (n * 2 <= 4096 && double(n * 2) <= sourceWidth / kPi) n *= 2;
+  return n;
+}
+
+namespace {
+
+template <class T>
+cl::Buffer upload(ClRuntime& cl, const std::vector<T>& v) {
+  if (v.empty()) {
+    const T zero{};
+    return cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(T), const_cast<T*>(&zero));
+  }
+  return cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v);
+}
+
+CubeMap readCube(ClRuntime& cl, cl::Buffer& buf, int n) {
+  std::vector<cl_float4> out(size_t(6) * n * n);
+  cl.queue().enqueueReadBuffer(buf, CL_TRUE, 0, out.size() * sizeof(cl_float4), out.data());
+  CubeMap c(n);
+  for (size_t t = 0; t < out.size(); ++t)
+    for (int ch = 0; ch < 3; ++ch) c.rgb[t * 3 + ch] = out[t].s[ch];
+  return c;
+}
+
+// The FIS draw table: l in the frame n = +z, and 0.5 log2(omega_s), omega_s = 1 / (N pdf).
+std::vector<cl_float4> fisTable(int count, double alpha) {
+  std::vector<cl_float4> t;
+  for (const LobeSample& s : ggxLobeSamples(count, alpha)) {
+    const double omegaS = 1.0 / (count * s.pdf);
+    t.push_back({{float(s.l.x), float(s.l.y), float(s.l.z), float(0.5 * std::log2(omegaS))}});
+  }
+  return t;
+}
+
+// Unit centre direction and exact solid angle of every texel of a face-size n cube, face-major.
+std::vector<cl_float4> texelTable(int n) {
+  std::vector<cl_float4> t;
+  t.reserve(size_t(6) * n * n);
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Vec3 d = glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+        t.push_back({{float(d.x), float(d.y), float(d.z), float(cubeTexelSolidAngle(i, j, n))}});
+      }
+  return t;
+}
+
+// The remainder's base face size for a cube input: the base (a power of two), or, where the input's texels nest
+// into n0, the finest size up to the base that they nest into (no finer than the input).
+int remainderCubeSize(int inputSize, int n0, int base) {
+  if (!cubeTexelsNest(inputSize, n0)) return base;
+  int nb = n0;
+  while (nb * 2 <= std::min(base, inputSize) && cubeTexelsNest(inputSize, nb * 2)) nb *= 2;
+  return nb;
+}
+
+}  // namespace
+
+SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int n0, double thresholdOverMean,
+                                     size_t maxBright, const CubeMap* native) {
+  SpecularSource src;
+  src.n0 = n0;
+  const bool cube = native && native->size > 0;
+  // 1. The bright texels, split off: the source's own texels, equirect or cube.
+  const BrightSplit split = cube ? splitBrightTexels(*native, thresholdOverMean, maxBright)
+                                 : splitBrightTexels(img, thresholdOverMean, maxBright);
+  src.bright = {split.threshold, thresholdOverMean, split.energy_fraction, split.remainder_max_over_mean,
+                split.remainder_cv, split.texels.size()};
+  // 2. Level 0 and the remainder's base cube (remainderBaseSize: n0, or 32 for smaller cubes): one pass of the
+  // footprint kernel (two when the sizes differ), or the input cube's box filter.
+  const int base = remainderBaseSize(n0);
+  CubeMap remainder;
+  if (cube) {
+    const Stopwatch boxTime;
+    src.level0 = resampleCube(*native, n0);
+    CubeMap kept = *native;
+    for (size_t t = 0; t < split.keep.size(); ++t)
+      for (int c = 0; c < 3; ++c) kept.rgb[3 * t + c] *= split.keep[t];
+    remainder = resampleCube(kept, remainderCubeSize(native->size, n0, base));
+    src.resample.kernel_ms = boxTime.ms();
+    src.resample.refine = 0;
+    src.level0_method = "the input cube (" + std::to_string(native->size) + "^2 faces) box-filtered to " +
+                        std::to_string(n0) + (cubeTexelsNest(native->size, n0)
+                                                  ? ": exact, its texels nest"
+                                                  : ": exact, each texel cut by the other grid's edges");
+  } else {
+    src.level0 = resampleToCube(cl, img, n0, split.keep, remainder, &src.resample);
+    if (base > n0) {
+      ResampleInfo fine;
+      resampleToCube(cl, img, base, split.keep, remainder, &fine);
+      src.resample.kernel_ms += fine.kernel_ms;
+    }
+    src.level0_method = "exact box filter: every source texel clipped against each cube texel";
+  }
+  // 3. The remainder's pyramid, and everything on the device.
+  const Stopwatch pyramidTime;
+  const CubePyramid pyr = buildCubePyramid(remainder);
+  src.pyramid_ms = pyramidTime.ms();
+  src.pyramid_sizes = pyr.sizes;
+  src.pyramid_offsets = pyr.offsets;
+  clCall([&] {
+    std::vector<cl_float4> bdir, benergy;
+    for (const BrightTexel& b : split.texels) {
+      bdir.push_back({{b.dir.x, b.dir.y, b.dir.z, 0.f}});
+      benergy.push_back({{b.energy[0], b.energy[1], b.energy[2], 0.f}});
+    }
+    src.bright_count = int(bdir.size());
+    src.pyramid = upload(cl, pyr.rgba);
+    src.bright_dir = upload(cl, bdir);
+    src.bright_energy = upload(cl, benergy);
+    std::vector<cl_int> offsets;
+    for (size_t o : pyr.offsets) offsets.push_back(cl_int(o));
+    for (int sz : pyr.sizes) offsets.push_back(sz);
+    src.offsets = upload(cl, offsets);
+    return 0;
+  });
+  return src;
+}
+
+CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelPlan& p, double* kernelMs) {
+  const int n = p.face_size, levels = int(src.pyramid_sizes.size());
+  const float a2 = float(p.alpha * p.alpha);
+  return clCall([&] {
+    cl::Program& prog = cl.program("specular.cl");
+    cl::Buffer dst = cl.buffer(CL_MEM_WRITE_ONLY, size_t(6) * n * n * sizeof(cl_float4));
+    const Stopwatch kernelTime;
+    if (p.method == LevelMethod::Quadrature) {
+      const int lv = int(std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), p.quadrature_face_size) -
+                         src.pyramid_sizes.begin());
+      if (lv >= levels) throw std::runtime_error("quadrature face size is not a pyramid level (internal error)");
+      cl::Buffer texels = upload(cl, texelTable(p.quadrature_face_size));
+      cl::Kernel k(prog, "specular_quadrature");
+      k.setArg(0, src.pyramid);
+      k.setArg(1, cl_int(src.pyramid_offsets[lv]));
+      k.setArg(2, cl_int(p.quadrature_face_size));
+      k.setArg(3, texels);
+      k.setArg(4, src.bright_dir);
+      k.setArg(5, src.bright_energy);
+      k.setArg(6, cl_int(src.bright_count));
+      k.setArg(7, a2);
+      k.setArg(8, cl_int(n));
+      k.setArg(9, dst);
+      cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
+    } else {
+      const std::vector<cl_float4> table = fisTable(p.samples, p.alpha);
+      cl::Buffer samples = upload(cl, table);
+      // lod = 0.5 log2(omega_s) - 0.5 log2((2 / Nb)^2 m^3) + bias, Nb the pyramid's base face size.
+      const double nb = src.pyramid_sizes.front();
+      const double lodOffset = p.lod_bias - 0.5 * std::log2(4.0 / (nb * nb));
+      const double brightScale = (p.alpha * p.alpha / kPi) / ggxLobeIntegral(p.alpha);
+      cl::Kernel k(prog, "specular_fis");
+      k.setArg(0, src.pyramid);
+      k.setArg(1, src.offsets);
+      k.setArg(2, cl_int(levels));
+      k.setArg(3, samples);
+      k.setArg(4, cl_int(table.size()));
+      k.setArg(5, cl_float(lodOffset));
+      k.setArg(6, src.bright_dir);
+      k.setArg(7, src.bright_energy);
+      k.setArg(8, cl_int(src.bright_count));
+      k.setArg(9, a2);
+      k.setArg(10, cl_float(brightScale));
+      k.setArg(11, cl_int(n));
+      k.setArg(12, dst);
+      cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
+    }
+    CubeMap out = readCube(cl, dst, n);
+    if (kernelMs) *kernelMs = kernelTime.ms();
+    return out;
+  });
+}
+
+SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int n0, const SpecularSettings& s,
+                                const CubeMap* native) {
+  const SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(), maxBrightTexels(), native);
+  return bakeSpecularChain(cl, src, s);
+}
+
+SpecularChain bakeSpecularChain(ClRuntime& cl, const SpecularSource& src, const SpecularSettings& s) {
+  SpecularChain chain;
+  const int n0 = src.n0, count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
+  chain.level0_method = src.level0_method;
+  chain.bright = src.bright;
+  chain.resample = src.resample;
+  chain.pyramid_ms = src.pyramid_ms;
+  const std::vector<LevelPlan> plans = planSpecularLevels(n0, count, src.pyramid_sizes.front(), src.bright, s);
+  SpecularLevel level0;
+  level0.plan = plans[0];
+  level0.kernel_ms = src.resample.kernel_ms;
+  level0.cube = src.level0;
+  chain.levels.push_back(std::move(level0));
+  for (int k = 1; k < count; ++k) {
+    SpecularLevel lv;
+    lv.plan = plans[k];
+    lv.cube = bakeSpecularLevel(cl, src, plans[k], &lv.kernel_ms);
+    chain.levels.push_back(std::move(lv));
+  }
+  return chain;
+}
+
+}  // namespace envbake

@@ -1,0 +1,64 @@
+// Host driver of kernels/specular.cl: the GGX-prefiltered specular chain. Level 0 is the footprint-filtered
+// environment (host/stages/resample.h); every level k >= 1 integrates the split-off bright texels exactly and the
+// smooth remainder by filtered importance sampling or by quadrature over a pyramid level, as
+// host/stages/specular_plan.h decides. host/reference/specular.cpp is the brute-force reference it is tested against.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "stages/bright_texels.h"
+#include "core/cube_map.h"
+#include "core/equirect_image.h"
+#include "gpu/opencl_runtime.h"
+#include "stages/resample.h"
+#include "stages/specular_plan.h"
+
+namespace envbake {
+
+struct SpecularLevel {
+  CubeMap cube;
+  LevelPlan plan;
+  double kernel_ms = 0;
+};
+
+struct SpecularChain {
+  std::vector<SpecularLevel> levels;
+  ResampleInfo resample;
+  BrightSplitSummary bright;
+  double pyramid_ms = 0;
+  std::string level0_method;
+};
+
+// Number of levels from cubeSize down to minFaceSize (at least 1).
+int specularLevelCount(int cubeSize, int minFaceSize);
+// cube_size: auto: the largest power of two whose face-centre texels (2 / N radians) are not finer than the
+// source's equator texels (2 pi / W): N <= W / pi, clamped to [1, 4096].
+int autoCubeSize(int sourceWidth);
+
+// native: the input cube, when the map came as one (host/io/map_loader.h) and is not rotated. Then level 0 is its
+// exact box filter at any face size (host/stages/cube_resample.h) and the bright texels are its own texels: a cube input
+// is never resampled through an equirect. Otherwise img is used.
+SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int cubeSize,
+                                const SpecularSettings& settings, const CubeMap* native = nullptr);
+
+// The pieces of the chain, for tools that bake one level under several plans (bench/specular_sweep.cpp).
+struct SpecularSource {
+  int n0 = 0;
+  BrightSplitSummary bright;
+  CubeMap level0;
+  ResampleInfo resample;
+  double pyramid_ms = 0;
+  std::vector<int> pyramid_sizes;
+  std::vector<size_t> pyramid_offsets;
+  cl::Buffer pyramid, offsets, bright_dir, bright_energy;
+  int bright_count = 0;
+  std::string level0_method;  // how level 0 was made, in words
+};
+SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int cubeSize, double thresholdOverMean,
+                                     size_t maxBright, const CubeMap* native = nullptr);
+CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelPlan& plan, double* kernelMs = nullptr);
+// The chain from a prepared source (what bakeSpecularChain does after prepareSpecularSource); the bake keeps the
+// source for the irradiance product, which filters the same pyramid (host/stages/irradiance.h).
+SpecularChain bakeSpecularChain(ClRuntime& cl, const SpecularSource& src, const SpecularSettings& settings);
+
+}  // namespace envbake

@@ -1,0 +1,104 @@
+// The rule (docs/accuracy.md, "Sample counts"), fitted to bench/specular_sweep.cpp on the seven equirect maps of
+// ../shared/hdri at 512x256 into cube 128, and checked at 1024x512 into 256:
+//
+// - Bright texels: every texel above 16 x the mean luminance (at most 4096 of them) is integrated exactly; what is
+//   left is a map whose contrast is capped, so its error no longer depends on how bright the sun was.
+// - FIS of the remainder: relRMSE ~ 0.0077 cv (1 + alpha)^1.6 (128 / N)^0.7, with cv the remainder's
+//   solid-angle-weighted coefficient of variation of luminance (the worst of the seven maps at levels 1-4, N = 128
+//   and 512). A flat map (cv -> 0) needs few draws; a contrasty one more.
+// - Quadrature over a pyramid level of face size np: relRMSE ~ 0.12 / (alpha np)^2 + 0.3 / np^2, np >= 8: the lobe
+//   must span a few of the level's texels, and the level's texels must be small next to the map's own structure
+//   (the second term, fitted to dikhololo_night, the worst map at np = 4 and 8). Its cost does not depend on the map.
+// - Cost per output texel: FIS ~ 12 N (a draw reads 8 texels and costs about twelve quadrature terms, measured),
+//   quadrature 6 np^2. Auto takes the cheaper of the two that meets the target.
+#include "stages/specular_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace envbake {
+
+namespace {
+
+constexpr double kFisCoefficient = 0.0077, kFisAlphaExponent = 1.6, kFisExponent = 0.7;
+constexpr double kQuadCoefficient = 0.12, kQuadCoarseCoefficient = 0.3;
+constexpr int kMinFisSamples = 32, kMaxFisSamples = 4096, kMinQuadFace = 8;
+constexpr double kFisCostPerDraw = 12.0;
+// The default bright-texel threshold T / mean: above it a texel is split off and summed exactly as a point on every
+// specular level (host/stages/bright_texels.h). It is the `bright_threshold` setting's default and rises when more than
+// maxBrightTexels texels are above it. The same 16 as host/stages/resample.h's kFineOverMean by choice, not by necessity:
+// that one picks the texels level 0's footprint resample reads at the fine refinement, an accuracy knob of the
+// resample that no setting changes.
+constexpr double kDefaultBrightOverMean = 16.0;
+
+double fisError(double cv, double alpha, int n) {
+  return kFisCoefficient * cv * std::pow(1.0 + alpha, kFisAlphaExponent) * std::pow(128.0 / n, kFisExponent);
+}
+double quadError(double alpha, int np) {
+  return kQuadCoefficient / ((alpha * np) * (alpha * np)) + kQuadCoarseCoefficient / (double(np) * np);
+}
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+}  // namespace
+
+double brightThresholdOverMean() { return kDefaultBrightOverMean; }
+
+size_t maxBrightTexels() { return 4096; }
+
+std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const BrightSplitSummary& bright,
+                                          const SpecularSettings& s) {
+  std::vector<LevelPlan> out;
+  const double cv = bright.remainder_cv, target = s.error_target;
+  for (int k = 0; k < count; ++k) {
+    LevelPlan p;
+    p.level = k;
+    p.face_size = std::max(n0 >> k, 1);
+    p.roughness = count > 1 ? double(k) / (count - 1) : 0.0;
+    p.alpha = p.roughness * p.roughness;
+    if (k == 0) {
+      p.method = LevelMethod::Footprint;
+      p.why = "level 0 is the environment box-filtered to its face size";
+      out.push_back(p);
+      continue;
+    }
+    // FIS: the fewest power-of-two draws meeting the target (or the forced count).
+    int draws = kMinFisSamples;
+    if (s.samples > 0) draws = s.samples;
+    else
+      while (draws < kMaxFisSamples && fisError(cv, p.alpha, draws) > target) draws *= 2;
+    // Quadrature: the coarsest pyramid level meeting the target, not coarser than 8 (or the base).
+    int np = std::min(kMinQuadFace, base);
+    while (np < base && quadError(p.alpha, np) > target) np *= 2;
+    const double fisCost = kFisCostPerDraw * draws, quadCost = 6.0 * np * np;
+    const bool fisMeets = fisError(cv, p.alpha, draws) <= target, quadMeets = quadError(p.alpha, np) <= target;
+    bool useQuad;
+    if (s.method == SpecularMethod::Quadrature) useQuad = true;
+    else if (s.method == SpecularMethod::Fis) useQuad = false;
+    else if (s.samples > 0) useQuad = false;
+    else if (fisMeets != quadMeets) useQuad = quadMeets;
+    else useQuad = quadCost <= fisCost;
+    if (useQuad) {
+      p.method = LevelMethod::Quadrature;
+      p.quadrature_face_size = np;
+      p.estimated_error = quadError(p.alpha, np);
+    } else {
+      p.method = LevelMethod::Fis;
+      p.samples = draws;
+      p.estimated_error = fisError(cv, p.alpha, draws);
+    }
+    p.why = fmt("remainder cv %.3f, alpha %.4f, target %.4f: ", cv, p.alpha, target) +
+            fmt("fis needs %.0f draws (est. %.4f, cost %.0f); ", draws, fisError(cv, p.alpha, draws), fisCost) +
+            fmt("quadrature needs face %.0f (est. %.4f, cost %.0f)", np, quadError(p.alpha, np), quadCost) +
+            (s.method != SpecularMethod::Auto ? "; method forced" : s.samples > 0 ? "; samples forced" : "");
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace envbake

@@ -1,0 +1,43 @@
+// envbake chart: speed against accuracy. For each job of a job file, every specular level k >= 1 is baked by FIS at
+// each draw count, by quadrature at each pyramid level, and by the `auto` rule, timed on the device, and measured
+// against the brute-force CPU reference (host/reference/specular.h) on a deterministic subset of texels that covers
+// face centres, edges and corners; the irradiance cube too. When Filament's cmgen is installed, it bakes each file
+// input in the same run (host/tools/cmgen_levels.h) and its levels k >= 1 are measured against the same reference, each
+// at cmgen's own face size and alpha, in the file's own orientation (cmgen ignores envmap and rotation_deg); its
+// time per level is its whole run's wall time (read, prefilter, write) over its level count. Writes speed_accuracy.csv, speed_accuracy.svg (log error
+// against log time, one curve per method and level, the auto points marked, the error target drawn) and index.html.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "batch/job_schema.h"
+#include "gpu/opencl_runtime.h"
+
+namespace envbake {
+
+struct ChartOptions {
+  std::vector<int> samples{16, 32, 64, 128, 256, 512, 1024, 2048, 4096};
+  std::vector<std::string> methods{"fis", "quadrature", "auto"};
+  std::string out_dir;  // default <output_dir>/chart
+  int texels = 1500;    // reference texels per level above face 16
+  std::string cmgen = "auto";  // auto (cmgen on PATH, if any) | off | a path to cmgen
+};
+
+struct ChartRow {
+  std::string map, method;
+  int samples = 0, level = 0;
+  double alpha = 0, seconds = 0, rel_rmse = 0, max_rel_error = 0;
+};
+
+struct ChartResult {
+  std::vector<ChartRow> rows;
+  std::vector<std::string> notes;  // e.g. why cmgen has no points for a map
+};
+
+ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<const Job*>& jobs, const ChartOptions& opt,
+                      const std::function<void(const std::string&)>& progress);
+// Writes the CSV, the SVG and the HTML page into dir; returns their paths.
+std::vector<std::string> writeChart(const std::string& dir, const ChartResult& chart, double errorTarget);
+
+}  // namespace envbake
