@@ -1,7 +1,6 @@
 // Google Benchmark timings of the level-0 resample on the OpenCL device (PoCL here). Not a test.
 #include <benchmark/benchmark.h>
 
-#include "core/map_stats.h"
 #include "gpu/opencl_runtime.h"
 #include "stages/procedural.h"
 #include "stages/resample.h"
@@ -13,7 +12,6 @@ static void BM_ResampleSky(benchmark::State& state) {
   ProceduralSpec spec;
   spec.width = int(state.range(0));
   EquirectImage img = generateProcedural(cl, spec);
-  const MapStats st = computeStats(img);
   const int n = int(state.range(1));
   resampleToCube(cl, img, n);  // builds the program once
   for (auto _ : state) benchmark::DoNotOptimize(resampleToCube(cl, img, n));

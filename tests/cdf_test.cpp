@@ -115,7 +115,9 @@ void checkTablesAgainstReference(const CdfTables& t, const reference::CdfReferen
   ASSERT_EQ(t.marginal.back(), 1.0f);
   double worstM = 0;
   for (int j = 0; j <= t.height; ++j) {
-    if (j < t.height) ASSERT_LE(t.marginal[j], t.marginal[j + 1]);
+    if (j < t.height) {
+      ASSERT_LE(t.marginal[j], t.marginal[j + 1]);
+    }
     worstM = std::max(worstM, std::fabs(t.marginal[j] - r.marginal[j]));
   }
   std::printf("[ measured ] CDF %s %dx%d: conditional max |dev - ref| %.2e, marginal %.2e, integral rel %.2e, "
