@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 
@@ -215,6 +216,18 @@ struct Context {
   }
 };
 
+// One check: measure fills in the error, worst texel, count and target; it passes when the error is finite and within
+// the target. An exception while measuring is the check's note, and a failure.
+void record(Context& cx, VerifyCheck c, const std::function<void(VerifyCheck&)>& measure) {
+  try {
+    measure(c);
+    c.pass = std::isfinite(c.error) && c.error <= c.target;
+  } catch (const std::exception& ex) {
+    c.pass = false, c.note = ex.what();
+  }
+  cx.report.checks.push_back(c);
+}
+
 // Compares every file group of one cube product level against its reference values.
 void checkCubeLevel(Context& cx, const std::string& product, int level, int n, const std::vector<TexelId>& ids,
                     const Truth& truth, double target) {
@@ -277,9 +290,9 @@ void checkIrradiance(Context& cx) {
   checkCubeLevel(cx, "irradiance", -1, n, ids, truth, ir.error_target);
 
   if (!ir.sh9_irradiance) return;
-  VerifyCheck c;
-  c.product = "sh9", c.files = "manifest: sh9.irradiance", c.measure = "max rel";
-  try {
+  VerifyCheck sh;
+  sh.product = "sh9", sh.files = "manifest: sh9.irradiance", sh.measure = "max rel";
+  record(cx, sh, [&](VerifyCheck& c) {
     const auto L = reference::projectSh9(cx.src());
     const auto& E = *ir.sh9_irradiance;
     double scale = 0, worst = 0;
@@ -292,11 +305,7 @@ void checkIrradiance(Context& cx) {
     c.error = c.worst = scale > 0 ? worst / scale : worst;
     c.target = 1e-3;
     c.compared = 27;
-    c.pass = std::isfinite(c.error) && c.error <= c.target;
-  } catch (const std::exception& ex) {
-    c.note = ex.what();
-  }
-  cx.report.checks.push_back(c);
+  });
 }
 
 void checkDfg(Context& cx) {
@@ -314,9 +323,9 @@ void checkDfg(Context& cx) {
   for (auto [i, j] : ids) truth.push_back(reference::dfgTexel((i + 0.5) / size, (j + 0.5) / size, ms));
   for (const ManifestFile& f : cx.manifest.files) {
     if (f.product != "dfg") continue;
-    VerifyCheck c;
-    c.product = "dfg", c.files = f.path + " (" + f.pixel + ")", c.measure = "max abs";
-    try {
+    VerifyCheck check;
+    check.product = "dfg", check.files = f.path + " (" + f.pixel + ")", check.measure = "max abs";
+    record(cx, check, [&](VerifyCheck& c) {
       const ImagePixels p = readImagePixels((cx.dir / f.path).string());
       if (p.width != size || p.height != size || p.channels < 2) throw std::runtime_error(c.files + ": not a " + std::to_string(size) + "^2 table of 2+ channels");
       if (size_t k = countNonfinite(p.f)) cx.report.problems.push_back(c.files + ": " + std::to_string(k) + " non-finite values");
@@ -330,82 +339,74 @@ void checkDfg(Context& cx) {
       c.worst = c.error;
       c.compared = ids.size();
       c.target = target + (f.pixel == "uint16" ? 0.5 / 65535 : 0.0);
-      c.pass = std::isfinite(c.error) && c.error <= c.target;
-    } catch (const std::exception& ex) {
-      c.note = ex.what();
-    }
-    cx.report.checks.push_back(c);
+    });
   }
+}
+
+// One exported CDF array against the reference's: max abs difference (relative to the largest value for the pdf).
+void checkCdfArray(Context& cx, const std::map<std::string, std::string>& paths, const std::string& array,
+                   const std::vector<double>& want, bool relative) {
+  VerifyCheck check;
+  check.product = "cdf", check.files = paths.count(array) ? paths.at(array) : "cdf/" + array + ".exr";
+  check.measure = relative ? "max rel" : "max abs";
+  record(cx, check, [&](VerifyCheck& c) {
+    if (!paths.count(array)) throw std::runtime_error("the manifest lists no " + array + " array");
+    const ImagePixels p = readImagePixels((cx.dir / paths.at(array)).string());
+    if (size_t(p.width) * p.height != want.size())
+      throw std::runtime_error(c.files + ": " + std::to_string(p.width) + "x" + std::to_string(p.height) +
+                               " values, the reference has " + std::to_string(want.size()));
+    if (size_t k = countNonfinite(p.f)) cx.report.problems.push_back(c.files + ": " + std::to_string(k) + " non-finite values");
+    double scale = 1;
+    if (relative) scale = std::max(1e-300, *std::max_element(want.begin(), want.end()));
+    for (size_t k = 0; k < want.size(); ++k) {
+      const double e = std::fabs(p.f[k * p.channels] - want[k]) / scale;
+      if (!(e <= c.error)) c.error = e, c.worst_at = "(" + std::to_string(k % p.width) + ", " + std::to_string(k / p.width) + ")";
+    }
+    c.worst = c.error, c.compared = want.size(), c.target = 1e-5;
+  });
+}
+
+// The alias table: the probability it draws each texel with, against the reference's.
+void checkAliasTable(Context& cx, const std::map<std::string, std::string>& paths,
+                     const reference::CdfReference& ref) {
+  VerifyCheck check;
+  check.product = "cdf", check.files = paths.at("alias_probability") + " + alias_index", check.measure = "max rel";
+  record(cx, check, [&](VerifyCheck& c) {
+    const ImagePixels pr = readImagePixels((cx.dir / paths.at("alias_probability")).string());
+    const ImagePixels ix = readImagePixels((cx.dir / paths.at("alias_index")).string(), OIIO::TypeDesc::UINT32);
+    const size_t N = ref.probability.size();
+    if (pr.f.size() != N || ix.u32.size() != N) throw std::runtime_error("alias tables are not " + std::to_string(N) + " texels");
+    // Texel k is drawn with probability (keep_k + sum over j aliased to k of (1 - keep_j)) / N.
+    std::vector<double> q(N, 0.0);
+    for (size_t j = 0; j < N; ++j) {
+      q[j] += pr.f[j] / N;
+      if (ix.u32[j] >= N) throw std::runtime_error("alias_index texel " + std::to_string(j) + " points outside the table");
+      q[ix.u32[j]] += (1.0 - pr.f[j]) / N;
+    }
+    const double scale = std::max(1e-300, *std::max_element(ref.probability.begin(), ref.probability.end()));
+    for (size_t k = 0; k < N; ++k) {
+      const double e = std::fabs(q[k] - ref.probability[k]) / scale;
+      if (!(e <= c.error)) c.error = e, c.worst_at = "texel " + std::to_string(k);
+    }
+    c.worst = c.error, c.compared = N, c.target = 1e-4;
+  });
 }
 
 void checkCdf(Context& cx) {
   const ManifestCdf& cd = *cx.manifest.products.cdf;
-  const int width = cd.width;
-  const bool compensated = cd.mis_compensation;
-  cx.say("cdf: reference tables " + std::to_string(width) + "x" + std::to_string(width / 2));
-  const reference::CdfReference ref = reference::cdfTables(cdfGrid(cx.env.image, width), compensated);
+  cx.say("cdf: reference tables " + std::to_string(cd.width) + "x" + std::to_string(cd.width / 2));
+  const reference::CdfReference ref = reference::cdfTables(cdfGrid(cx.env.image, cd.width), cd.mis_compensation);
   std::map<std::string, std::string> paths;
   for (const ManifestFile& f : cx.manifest.files)
     if (f.product == "cdf" && f.format == "exr") paths[f.array] = f.path;
-  auto check = [&](const std::string& array, const std::vector<double>& want, bool relative) {
-    VerifyCheck c;
-    c.product = "cdf", c.files = paths.count(array) ? paths[array] : "cdf/" + array + ".exr";
-    c.measure = relative ? "max rel" : "max abs";
-    try {
-      if (!paths.count(array)) throw std::runtime_error("the manifest lists no " + array + " array");
-      const ImagePixels p = readImagePixels((cx.dir / paths[array]).string());
-      if (size_t(p.width) * p.height != want.size())
-        throw std::runtime_error(c.files + ": " + std::to_string(p.width) + "x" + std::to_string(p.height) +
-                                 " values, the reference has " + std::to_string(want.size()));
-      if (size_t k = countNonfinite(p.f)) cx.report.problems.push_back(c.files + ": " + std::to_string(k) + " non-finite values");
-      double scale = 1;
-      if (relative) scale = std::max(1e-300, *std::max_element(want.begin(), want.end()));
-      for (size_t k = 0; k < want.size(); ++k) {
-        const double e = std::fabs(p.f[k * p.channels] - want[k]) / scale;
-        if (!(e <= c.error)) c.error = e, c.worst_at = "(" + std::to_string(k % p.width) + ", " + std::to_string(k / p.width) + ")";
-      }
-      c.worst = c.error, c.compared = want.size(), c.target = 1e-5;
-      c.pass = std::isfinite(c.error) && c.error <= c.target;
-    } catch (const std::exception& ex) {
-      c.note = ex.what();
-    }
-    cx.report.checks.push_back(c);
-  };
-  check("conditional", ref.conditional, false);
-  check("marginal", ref.marginal, false);
+  checkCdfArray(cx, paths, "conditional", ref.conditional, false);
+  checkCdfArray(cx, paths, "marginal", ref.marginal, false);
   // pdf over (u, v) = probability * W * H.
   std::vector<double> pdf(ref.probability.size());
   for (size_t k = 0; k < pdf.size(); ++k) pdf[k] = ref.probability[k] * ref.width * ref.height;
-  check("pdf", pdf, true);
-  if (paths.count("alias_probability") && paths.count("alias_index")) {
-    VerifyCheck c;
-    c.product = "cdf", c.files = paths["alias_probability"] + " + alias_index", c.measure = "max rel";
-    try {
-      const ImagePixels pr = readImagePixels((cx.dir / paths["alias_probability"]).string());
-      const ImagePixels ix = readImagePixels((cx.dir / paths["alias_index"]).string(), OIIO::TypeDesc::UINT32);
-      const size_t N = ref.probability.size();
-      if (pr.f.size() != N || ix.u32.size() != N) throw std::runtime_error("alias tables are not " + std::to_string(N) + " texels");
-      // Texel k is drawn with probability (keep_k + sum over j aliased to k of (1 - keep_j)) / N.
-      std::vector<double> q(N, 0.0);
-      for (size_t j = 0; j < N; ++j) {
-        q[j] += pr.f[j] / N;
-        if (ix.u32[j] >= N) throw std::runtime_error("alias_index texel " + std::to_string(j) + " points outside the table");
-        q[ix.u32[j]] += (1.0 - pr.f[j]) / N;
-      }
-      const double scale = std::max(1e-300, *std::max_element(ref.probability.begin(), ref.probability.end()));
-      for (size_t k = 0; k < N; ++k) {
-        const double e = std::fabs(q[k] - ref.probability[k]) / scale;
-        if (!(e <= c.error)) c.error = e, c.worst_at = "texel " + std::to_string(k);
-      }
-      c.worst = c.error, c.compared = N, c.target = 1e-4;
-      c.pass = std::isfinite(c.error) && c.error <= c.target;
-    } catch (const std::exception& ex) {
-      c.note = ex.what();
-    }
-    cx.report.checks.push_back(c);
-  }
+  checkCdfArray(cx, paths, "pdf", pdf, true);
+  if (paths.count("alias_probability") && paths.count("alias_index")) checkAliasTable(cx, paths, ref);
 }
-
 }  // namespace
 
 namespace {
