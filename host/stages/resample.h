@@ -18,7 +18,7 @@ struct ResampleInfo {
 
 // Source texels brighter than this many times the (solid-angle-weighted) mean luminance are read at the fine
 // refinement: their misplaced area costs the most radiance. Not the bright-texel split's threshold
-// (host/stages/specular_plan.cpp's kDefaultBrightOverMean, a setting's default, capped in count), though both are 16.
+// (host/stages/specular_plan.cpp's kBrightOverMean, which rises when too many texels pass it), though both are 16.
 constexpr double kFineOverMean = 16.0;
 
 // Cells per side of a bright source texel: enough that a cell is at most a quarter of the smallest cube texel

@@ -25,12 +25,11 @@ constexpr double kFisCoefficient = 0.0077, kFisAlphaExponent = 1.6, kFisExponent
 constexpr double kQuadCoefficient = 0.12, kQuadCoarseCoefficient = 0.3;
 constexpr int kMinFisSamples = 32, kMaxFisSamples = 4096, kMinQuadFace = 8;
 constexpr double kFisCostPerDraw = 12.0;
-// The default bright-texel threshold T / mean: above it a texel is split off and summed exactly as a point on every
-// specular level (host/stages/bright_texels.h). It is the `bright_threshold` setting's default and rises when more than
-// maxBrightTexels texels are above it. The same 16 as host/stages/resample.h's kFineOverMean by choice, not by necessity:
-// that one picks the texels level 0's footprint resample reads at the fine refinement, an accuracy knob of the
-// resample that no setting changes.
-constexpr double kDefaultBrightOverMean = 16.0;
+// The bright-texel threshold T / mean: above it a texel is split off and summed exactly as a point on every
+// specular level (host/stages/bright_texels.h); it rises when more than maxBrightTexels texels are above it. The
+// same 16 as host/stages/resample.h's kFineOverMean by choice, not by necessity: that one picks the texels level 0's
+// footprint resample reads at the fine refinement, an accuracy knob of the resample.
+constexpr double kBrightOverMean = 16.0;
 
 double fisError(double cv, double alpha, int n) {
   return kFisCoefficient * cv * std::pow(1.0 + alpha, kFisAlphaExponent) * std::pow(128.0 / n, kFisExponent);
@@ -47,7 +46,7 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 
 }  // namespace
 
-double brightThresholdOverMean() { return kDefaultBrightOverMean; }
+double brightThresholdOverMean() { return kBrightOverMean; }
 
 size_t maxBrightTexels() { return 4096; }
 
