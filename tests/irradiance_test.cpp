@@ -89,5 +89,9 @@ TEST(Irradiance, TheSpecularPreparationServesItEquallyWell) {
                 name.c_str(), 100 * eo.rel_rmse, own.cube_ms, 100 * es.rel_rmse, shared.cube_ms);
     EXPECT_LE(es.rel_rmse, 0.005) << name;
     EXPECT_LE(std::fabs(es.rel_rmse - eo.rel_rmse), 1e-4) << name;
+    // What the bake keeps of the source after the chain, the pyramid from 32 down, gives the same cube exactly.
+    const SpecularSource tail = pyramidTail(runtime(), src, 32);
+    EXPECT_EQ(tail.pyramid_sizes.front(), 32);
+    EXPECT_EQ(bakeIrradiance(runtime(), img, {}, nullptr, &tail).cube.rgb, shared.cube.rgb) << name;
   }
 }

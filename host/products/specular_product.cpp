@@ -3,6 +3,7 @@
 #include <mutex>
 
 #include "io/cube_writer.h"
+#include "stages/irradiance.h"
 #include "gpu/opencl_runtime.h"
 #include "core/stopwatch.h"
 
@@ -80,6 +81,8 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
     out.source = prepareSpecularSource(cx.cl, cx.env.image, n0, brightThresholdOverMean(), maxBrightTexels(),
                                        cx.env.inputCube());
     out.chain = bakeSpecularChain(cx.cl, out.source, s);
+    // What the irradiance product reads of it, and no more: the finer pyramid levels are freed before the writing.
+    out.source = pyramidTail(cx.cl, out.source, kIrradianceQuadratureFace);
   }
   out.result.timings_ms.push_back({"specular", sw.lapMs()});
   cx.say("write");

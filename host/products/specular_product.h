@@ -9,7 +9,7 @@ namespace envbake {
 
 struct SpecularProduct {
   ProductResult result;
-  SpecularSource source;  // the prepared source, which the irradiance product reuses
+  SpecularSource source;  // what the irradiance product reuses of the prepared source (pyramidTail at 32)
   SpecularChain chain;    // the levels, which the preview shows
 };
 

@@ -10,10 +10,6 @@
 
 namespace envbake {
 
-namespace {
-constexpr int kQuadratureFace = 32;
-}  // namespace
-
 std::array<double, 3> hannWindow(double w) {
   std::array<double, 3> h{};
   for (int l = 0; l < 3; ++l) h[l] = l < w ? 0.5 * (1.0 + std::cos(kPi * l / w)) : 0.0;
@@ -45,7 +41,7 @@ ShError compareSh9(const Sh9& e, const CubeMap& cube, const std::array<double, 3
 
 bool irradianceCanShare(const SpecularSource& src) {
   const std::vector<int>& sizes = src.pyramid_sizes;
-  return std::find(sizes.begin(), sizes.end(), kQuadratureFace) != sizes.end() &&
+  return std::find(sizes.begin(), sizes.end(), kIrradianceQuadratureFace) != sizes.end() &&
          src.bright.threshold_over_mean == brightThresholdOverMean();
 }
 
@@ -53,7 +49,7 @@ IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const I
                                 const CubeMap* native, const SpecularSource* shared) {
   IrradianceResult res;
   Stopwatch sw;
-  const int np = kQuadratureFace;
+  const int np = kIrradianceQuadratureFace;
   std::optional<SpecularSource> own;
   if (!shared || !irradianceCanShare(*shared))
     own = prepareSpecularSource(cl, img, np, brightThresholdOverMean(), maxBrightTexels(), native);

@@ -52,5 +52,7 @@ std::array<double, 3> hannWindow(double cutoff);
 IrradianceResult bakeIrradiance(ClRuntime& cl, const EquirectImage& img, const IrradianceSettings& s,
                                 const CubeMap* native = nullptr, const SpecularSource* shared = nullptr);
 bool irradianceCanShare(const SpecularSource& src);
+// The pyramid level the irradiance quadrature reads: 32^2 texels a face.
+constexpr int kIrradianceQuadratureFace = 32;
 
 }  // namespace envbake

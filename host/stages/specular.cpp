@@ -191,13 +191,40 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
   });
 }
 
+SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSize) {
+  const auto at = std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), faceSize);
+  if (at == src.pyramid_sizes.end()) return {};
+  const size_t first = size_t(at - src.pyramid_sizes.begin()), base = src.pyramid_offsets[first];
+  SpecularSource tail;
+  tail.n0 = faceSize;
+  tail.bright = src.bright;
+  tail.bright_count = src.bright_count;
+  tail.bright_dir = src.bright_dir;
+  tail.bright_energy = src.bright_energy;
+  tail.pyramid_sizes.assign(at, src.pyramid_sizes.end());
+  for (size_t k = first; k < src.pyramid_offsets.size(); ++k) tail.pyramid_offsets.push_back(src.pyramid_offsets[k] - base);
+  clCall([&] {
+    // The levels are stored finest first, so the tail is one range at the end of the buffer: read back, uploaded.
+    const size_t bytes = src.pyramid.getInfo<CL_MEM_SIZE>() - base * 4 * sizeof(float);
+    std::vector<float> rgba(bytes / sizeof(float));
+    cl.queue().enqueueReadBuffer(src.pyramid, CL_TRUE, base * 4 * sizeof(float), bytes, rgba.data());
+    tail.pyramid = upload(cl, rgba);
+    std::vector<cl_int> offsets;
+    for (size_t o : tail.pyramid_offsets) offsets.push_back(cl_int(o));
+    for (int sz : tail.pyramid_sizes) offsets.push_back(sz);
+    tail.offsets = upload(cl, offsets);
+    return 0;
+  });
+  return tail;
+}
+
 SpecularChain bakeSpecularChain(ClRuntime& cl, const EquirectImage& img, int n0, const SpecularSettings& s,
                                 const CubeMap* native) {
-  const SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(), maxBrightTexels(), native);
+  SpecularSource src = prepareSpecularSource(cl, img, n0, brightThresholdOverMean(), maxBrightTexels(), native);
   return bakeSpecularChain(cl, src, s);
 }
 
-SpecularChain bakeSpecularChain(ClRuntime& cl, const SpecularSource& src, const SpecularSettings& s) {
+SpecularChain bakeSpecularChain(ClRuntime& cl, SpecularSource& src, const SpecularSettings& s) {
   SpecularChain chain;
   const int n0 = src.n0, count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
   chain.level0_method = src.level0_method;
@@ -208,7 +235,7 @@ SpecularChain bakeSpecularChain(ClRuntime& cl, const SpecularSource& src, const 
   SpecularLevel level0;
   level0.plan = plans[0];
   level0.kernel_ms = src.resample.kernel_ms;
-  level0.cube = src.level0;
+  level0.cube = std::move(src.level0);  // not copied: at 4096 a level is 1.2 GB
   chain.levels.push_back(std::move(level0));
   for (int k = 1; k < count; ++k) {
     SpecularLevel lv;

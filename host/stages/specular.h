@@ -57,8 +57,13 @@ struct SpecularSource {
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int cubeSize, double thresholdOverMean,
                                      size_t maxBright, const CubeMap* native = nullptr);
 CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelPlan& plan, double* kernelMs = nullptr);
-// The chain from a prepared source (what bakeSpecularChain does after prepareSpecularSource); the bake keeps the
-// source for the irradiance product, which filters the same pyramid (host/stages/irradiance.h).
-SpecularChain bakeSpecularChain(ClRuntime& cl, const SpecularSource& src, const SpecularSettings& settings);
+// The source cut to its pyramid levels of faceSize and below, with the same bright texels: what a quadrature at
+// faceSize reads (the irradiance pass, at 32), without the finer levels' memory (at 4096, about 2 GB). Empty
+// (no pyramid) when the pyramid has no level of that size.
+SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSize);
+// The chain from a prepared source (what bakeSpecularChain does after prepareSpecularSource). Level 0 is moved out of
+// src; the rest stays, so the bake keeps the source for the irradiance product, which filters the same pyramid
+// (host/stages/irradiance.h).
+SpecularChain bakeSpecularChain(ClRuntime& cl, SpecularSource& src, const SpecularSettings& settings);
 
 }  // namespace envbake
