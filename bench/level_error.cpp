@@ -115,7 +115,7 @@ std::vector<ToolLevel> envbakeLevels(const fs::path& manifest, std::vector<std::
     t.alpha = l.alpha;
     std::array<bool, 6> have{};
     for (const ManifestFile& f : m.files) {
-      if (f.product != "specular" || f.level != t.level || f.face.empty()) continue;
+      if (f.product != Product::Specular || f.level != t.level || f.face.empty()) continue;
       for (int k = 0; k < 6; ++k)
         if (f.face == faceName(k) && !have[k]) {
           t.faces[k] = readFace(dir / f.path);

@@ -37,14 +37,14 @@ Fixture smallJob(const std::string& name) {
   return f;
 }
 
-void expectWritten(const Fixture& f, const ProductResult& r, const std::string& product) {
-  ASSERT_FALSE(r.files.empty()) << product;
+void expectWritten(const Fixture& f, const ProductResult& r, Product product) {
+  ASSERT_FALSE(r.files.empty()) << name(product);
   for (const ManifestFile& m : r.files) {
     EXPECT_EQ(m.product, product) << m.path;
     EXPECT_TRUE(fs::is_regular_file(f.dir / m.path)) << m.path;
     EXPECT_EQ(manifestFile(m.json).path, m.path);  // the entry reads back to itself
   }
-  EXPECT_EQ(r.timings_ms.empty(), product == "gltf_light") << product;  // the light takes no time worth timing
+  EXPECT_EQ(r.timings_ms.empty(), product == Product::GltfLight) << name(product);  // the light takes no time worth timing
 }
 
 }  // namespace
@@ -52,27 +52,27 @@ void expectWritten(const Fixture& f, const ProductResult& r, const std::string& 
 TEST(Products, EachRunsAloneAndReturnsItsFilesSectionAndTimings) {
   const Fixture f = smallJob("products_alone");
   const SpecularProduct sp = bakeSpecularProduct(f.cx());
-  expectWritten(f, sp.result, "specular");
+  expectWritten(f, sp.result, Product::Specular);
   EXPECT_EQ(sp.result.files.size(), 6u * 2);  // levels 16 and 8 (min_face_size 8), six EXR faces each
   EXPECT_EQ(sp.result.section["levels"].size(), 2u);
   EXPECT_EQ(sp.result.section["cube_size"]["face_size"], 16);
 
   const IrradianceProduct ir = bakeIrradianceProduct(f.cx(), &sp.source);
-  expectWritten(f, ir.result, "irradiance");
+  expectWritten(f, ir.result, Product::Irradiance);
   EXPECT_TRUE(ir.baked.shared_preparation);
   EXPECT_EQ(ir.result.section["cube_size"], 32);
   EXPECT_EQ(ir.result.section["sh9"]["irradiance"].size(), 9u);
 
   const DfgProduct dfg = bakeDfgProduct(f.cx());
-  expectWritten(f, dfg.result, "dfg");
+  expectWritten(f, dfg.result, Product::Dfg);
   EXPECT_EQ(dfg.result.section["size"], 128);
 
   const ProductResult cdf = bakeCdfProduct(f.cx());
-  expectWritten(f, cdf, "cdf");
+  expectWritten(f, cdf, Product::Cdf);
   EXPECT_EQ(cdf.section["width"], 512);
 
   const ProductResult light = bakeGltfLightProduct(f.cx(), ir.baked.irradiance, sp.result.files);
-  expectWritten(f, light, "gltf_light");
+  expectWritten(f, light, Product::GltfLight);
   EXPECT_TRUE(light.section.is_null());  // no section of its own
 }
 

@@ -135,10 +135,10 @@ ProceduralSpec proceduralFromJson(const json& j) {
 ManifestFile manifestFile(json entry) {
   ManifestFile f;
   f.path = text(entry, "path");
-  f.product = text(entry, "product");
+  f.product = choice<Product>(entry, "product", "");
   f.format = text(entry, "format");
   f.image_format = parseName<ImageFormat>(f.format);
-  const bool cubeLevel = f.product == "specular" || f.product == "irradiance";  // (the preview's layout is prose)
+  const bool cubeLevel = f.product == Product::Specular || f.product == Product::Irradiance;  // (the preview's layout is prose)
   if (cubeLevel && f.image_format && !entry.contains("face"))
     f.layout = choice<OutputLayout>(entry, "layout", "faces");
   f.face = text(entry, "face");

@@ -28,8 +28,21 @@ namespace envbake {
 
 constexpr int kManifestFormatVersion = 1;
 
+// What a file belongs to (a file entry's "product").
+enum class Product { Specular, Irradiance, Dfg, GltfLight, Cdf, Preview };
+template <>
+struct EnumNames<Product> {
+  static constexpr std::array<EnumEntry<Product>, 6> entries{{{Product::Specular, "specular"},
+                                                              {Product::Irradiance, "irradiance"},
+                                                              {Product::Dfg, "dfg"},
+                                                              {Product::GltfLight, "gltf_light"},
+                                                              {Product::Cdf, "cdf"},
+                                                              {Product::Preview, "preview"}}};
+};
+
 struct ManifestFile {
-  std::string path, product, format, face, pixel, preset, array;
+  std::string path, format, face, pixel, preset, array;
+  Product product = Product::Specular;
   std::optional<ImageFormat> image_format;     // when format names an image format (not text, json or binary)
   OutputLayout layout = OutputLayout::Faces;   // a face file, or a strip or lat-long
   LdrEncoding ldr_encoding = LdrEncoding::Rgbm;  // PNG files

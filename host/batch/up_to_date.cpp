@@ -58,7 +58,7 @@ UpToDate filesPresent(const fs::path& dir, const Manifest& m, const Job& job, co
   bool preview = false;
   for (const ManifestFile& f : m.files) {
     if (!fs::is_regular_file(dir / f.path, ec)) return no("file missing: " + f.path);
-    preview |= f.product == "preview";
+    preview |= f.product == Product::Preview;
   }
   if (run.preview && !preview && (job.specular || job.irradiance)) return no("no preview.png yet");
   return {true, "unchanged"};

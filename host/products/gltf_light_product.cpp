@@ -12,7 +12,7 @@ std::vector<GltfSpecularLevel> faceLevels(const std::vector<ManifestFile>& files
   std::vector<GltfSpecularLevel> levels;
   for (const ImageFormat format : {ImageFormat::Exr, ImageFormat::Png, ImageFormat::Hdr}) {
     for (const ManifestFile& f : files) {
-      if (f.product != "specular" || f.image_format != format || f.layout != OutputLayout::Faces) continue;
+      if (f.product != Product::Specular || f.image_format != format || f.layout != OutputLayout::Faces) continue;
       if (f.level == 0) size0 = f.json["width"].get<int>();
       if (int(levels.size()) <= f.level) levels.resize(f.level + 1);
       if (levels[f.level].face_uris.size() < 6) levels[f.level].face_uris.push_back(f.path);

@@ -76,7 +76,7 @@ struct FileGroup {
   }
 };
 
-std::vector<FileGroup> groupsOf(const std::vector<ManifestFile>& files, const std::string& product, int level) {
+std::vector<FileGroup> groupsOf(const std::vector<ManifestFile>& files, Product product, int level) {
   std::map<std::string, FileGroup> groups;
   std::vector<std::string> order;
   for (const ManifestFile& f : files) {
@@ -229,13 +229,15 @@ void record(Context& cx, VerifyCheck c, const std::function<void(VerifyCheck&)>&
 }
 
 // Compares every file group of one cube product level against its reference values.
-void checkCubeLevel(Context& cx, const std::string& product, int level, int n, const std::vector<TexelId>& ids,
+void checkCubeLevel(Context& cx, Product product, int level, int n, const std::vector<TexelId>& ids,
                     const Truth& truth, double target) {
   const auto groups = groupsOf(cx.manifest.files, product, level);
-  if (groups.empty()) cx.report.problems.push_back(product + (level >= 0 ? " level " + std::to_string(level) : "") + ": the manifest lists no files");
+  if (groups.empty())
+    cx.report.problems.push_back(std::string(name(product)) + (level >= 0 ? " level " + std::to_string(level) : "") +
+                                 ": the manifest lists no files");
   for (const FileGroup& g : groups) {
     VerifyCheck c;
-    c.product = product, c.level = level, c.files = g.label(), c.measure = "relRMSE";
+    c.product = name(product), c.level = level, c.files = g.label(), c.measure = "relRMSE";
     try {
       const ReadCube rc = readGroup(cx.dir, g, n);
       if (rc.nonfinite)
@@ -276,7 +278,7 @@ void checkSpecular(Context& cx) {
     } else {
       truth = reference::prefilteredTexels(cx.src(), n, alpha, ids);
     }
-    checkCubeLevel(cx, "specular", level, n, ids, truth, sp.error_target);
+    checkCubeLevel(cx, Product::Specular, level, n, ids, truth, sp.error_target);
   }
 }
 
@@ -287,7 +289,7 @@ void checkIrradiance(Context& cx) {
   cx.say("irradiance: reference on " + std::to_string(ids.size()) + " texels");
   // The cosine lobe is the GGX lobe at alpha 1 (host/stages/irradiance.h), and the reference normalises by the same sum.
   const Truth truth = reference::prefilteredTexels(cx.src(), n, 1.0, ids);
-  checkCubeLevel(cx, "irradiance", -1, n, ids, truth, ir.error_target);
+  checkCubeLevel(cx, Product::Irradiance, -1, n, ids, truth, ir.error_target);
 
   if (!ir.sh9_irradiance) return;
   VerifyCheck sh;
@@ -322,7 +324,7 @@ void checkDfg(Context& cx) {
   std::vector<std::array<double, 2>> truth;
   for (auto [i, j] : ids) truth.push_back(reference::dfgTexel((i + 0.5) / size, (j + 0.5) / size, ms));
   for (const ManifestFile& f : cx.manifest.files) {
-    if (f.product != "dfg") continue;
+    if (f.product != Product::Dfg) continue;
     VerifyCheck check;
     check.product = "dfg", check.files = f.path + " (" + f.pixel + ")", check.measure = "max abs";
     record(cx, check, [&](VerifyCheck& c) {
@@ -398,7 +400,7 @@ void checkCdf(Context& cx) {
   const reference::CdfReference ref = reference::cdfTables(cdfGrid(cx.env.image, cd.width), cd.mis_compensation);
   std::map<std::string, std::string> paths;
   for (const ManifestFile& f : cx.manifest.files)
-    if (f.product == "cdf" && f.format == "exr") paths[f.array] = f.path;
+    if (f.product == Product::Cdf && f.image_format == ImageFormat::Exr) paths[f.array] = f.path;
   checkCdfArray(cx, paths, "conditional", ref.conditional, false);
   checkCdfArray(cx, paths, "marginal", ref.marginal, false);
   // pdf over (u, v) = probability * W * H.
