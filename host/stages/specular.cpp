@@ -43,6 +43,14 @@ CubeMap readCube(ClRuntime& cl, cl::Buffer& buf, int n) {
   return c;
 }
 
+// The pyramid's level table as kernels/specular.cl reads it: each level's first texel, then each level's face size.
+cl::Buffer levelTable(ClRuntime& cl, const std::vector<size_t>& offsets, const std::vector<int>& sizes) {
+  std::vector<cl_int> t;
+  for (size_t o : offsets) t.push_back(cl_int(o));
+  for (int sz : sizes) t.push_back(sz);
+  return upload(cl, t);
+}
+
 // The FIS draw table: l in the frame n = +z, and 0.5 log2(omega_s), omega_s = 1 / (N pdf).
 std::vector<cl_float4> fisTable(int count, double alpha) {
   std::vector<cl_float4> t;
@@ -129,10 +137,7 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
     src.pyramid = upload(cl, pyr.rgba);
     src.bright_dir = upload(cl, bdir);
     src.bright_energy = upload(cl, benergy);
-    std::vector<cl_int> offsets;
-    for (size_t o : pyr.offsets) offsets.push_back(cl_int(o));
-    for (int sz : pyr.sizes) offsets.push_back(sz);
-    src.offsets = upload(cl, offsets);
+    src.offsets = levelTable(cl, pyr.offsets, pyr.sizes);
     return 0;
   });
   return src;
@@ -209,10 +214,7 @@ SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSiz
     std::vector<float> rgba(bytes / sizeof(float));
     cl.queue().enqueueReadBuffer(src.pyramid, CL_TRUE, base * 4 * sizeof(float), bytes, rgba.data());
     tail.pyramid = upload(cl, rgba);
-    std::vector<cl_int> offsets;
-    for (size_t o : tail.pyramid_offsets) offsets.push_back(cl_int(o));
-    for (int sz : tail.pyramid_sizes) offsets.push_back(sz);
-    tail.offsets = upload(cl, offsets);
+    tail.offsets = levelTable(cl, tail.pyramid_offsets, tail.pyramid_sizes);
     return 0;
   });
   return tail;
