@@ -61,7 +61,7 @@ TEST(CubeResample, MatchesTheReferenceBoxFilterAtAnySize) {
   }
 }
 
-TEST(CubeResample, NestedSizesAreTheBoxDownsample) {
+TEST(CubeResample, TexelsNestOnlyByHalving) {
   EXPECT_TRUE(cubeTexelsNest(128, 32));
   EXPECT_TRUE(cubeTexelsNest(64, 64));
   EXPECT_FALSE(cubeTexelsNest(96, 32));  // 3: divides, but does not nest by halving

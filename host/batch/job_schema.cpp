@@ -455,7 +455,7 @@ bool readJob(Reader& r, const YAML::Node& jn, const std::string& k, const fs::pa
   readInput(r, jn, k, base, job.input);
   if (jn["rotation_deg"]) r.number(jn["rotation_deg"], k + ".rotation_deg", job.rotation_deg, -3600, 3600);
   if (const YAML::Node cs = jn["cube_size"]; cs && !(cs.IsScalar() && cs.Scalar() == "auto")) {
-    if (r.integer(cs, k + ".cube_size", job.cube_size, 1, 4096) && (job.cube_size & (job.cube_size - 1)))
+    if (r.integer(cs, k + ".cube_size", job.cube_size, 1, kMaxCubeSize) && (job.cube_size & (job.cube_size - 1)))
       r.error(cs, k + ".cube_size", std::to_string(job.cube_size) + " is not a power of two (or auto)");
   }
   readProducts(r, jn, k, job);

@@ -81,6 +81,9 @@ struct CdfSettings {
   bool mis_compensation = false;
 };
 
+// The largest level-0 face size envbake bakes: the schema's limit on cube_size, and auto's.
+constexpr int kMaxCubeSize = 4096;
+
 struct Job {
   std::string name;
   InputSpec input;

@@ -175,7 +175,6 @@ Manifest manifestFromJson(const json& j, const std::string& path) {
   try {
     m.envbake_version = text(j, "envbake_version");
     m.job = j.value("job", json::object());
-    m.job_name = text(m.job, "name");
     m.settings_sha256 = text(m.job, "settings_sha256");
     m.input_json = j["input"];
     m.input = inputOf(m.input_json);

@@ -98,7 +98,7 @@ struct ManifestProducts {
 struct Manifest {
   int format_version = kManifestFormatVersion;
   std::string envbake_version;
-  std::string job_name, settings_sha256;
+  std::string settings_sha256;
   ManifestInput input;
   ManifestProducts products;
   std::vector<ManifestFile> files;

@@ -25,10 +25,10 @@ std::vector<Span> mergedSpans(int m, int n) {
   std::vector<Span> spans;
   int k = 0, l = 0;  // the next input and output edges not yet passed
   long long lo = 0;  // the current span's start, in units of 1 / (m n)
+  const double scale = 2.0 / (double(m) * n);
   while (k < m || l < n) {
     const long long nextIn = (long long)(k + 1) * n, nextOut = (long long)(l + 1) * m;
     const long long hi = std::min(nextIn, nextOut);
-    const double scale = 2.0 / (double(m) * n);
     spans.push_back({lo * scale - 1.0, hi * scale - 1.0, k, l});
     if (nextIn == hi) ++k;
     if (nextOut == hi) ++l;

@@ -39,9 +39,6 @@ struct Environment {
   const CubeMap* inputCube() const { return cube.size > 0 ? &cube : nullptr; }
 };
 
-// The largest level-0 face size envbake bakes.
-constexpr int kMaxCubeSize = 4096;
-
 // cl is used only to generate a procedural input (under its device lock). requestedCubeSize 0 means auto.
 Environment resolveEnvironment(ClRuntime* cl, const InputSpec& input, double rotationDeg, int requestedCubeSize);
 

@@ -19,7 +19,7 @@ int specularLevelCount(int cubeSize, int minFaceSize) {
 
 int autoCubeSize(int sourceWidth) {
   int n = 1;
-  while (n * 2 <= 4096 && double(n * 2) <= sourceWidth / kPi) n *= 2;
+  while (n * 2 <= kMaxCubeSize && double(n * 2) <= sourceWidth / kPi) n *= 2;
   return n;
 }
 

@@ -32,7 +32,7 @@ struct SpecularChain {
 // Number of levels from cubeSize down to minFaceSize (at least 1).
 int specularLevelCount(int cubeSize, int minFaceSize);
 // cube_size: auto: the largest power of two whose face-centre texels (2 / N radians) are not finer than the
-// source's equator texels (2 pi / W): N <= W / pi, clamped to [1, 4096].
+// source's equator texels (2 pi / W): N <= W / pi, clamped to [1, kMaxCubeSize].
 int autoCubeSize(int sourceWidth);
 
 // native: the input cube, when the map came as one (host/io/map_loader.h) and is not rotated. Then level 0 is its
