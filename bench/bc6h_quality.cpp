@@ -111,7 +111,20 @@ Quality measure(const std::vector<float>& src, const std::vector<float>& dec, in
           if (above(&src[t * 3])) continue;
           ss += lumClamped(&src[t * 3]), sd += lum(&dec[t * 3]), ++count;
         }
-      if (count) q.worst_block = std::max(q.worst_block, std::abs(sd - ss) / std::max(ss, 0.01 * e.mean_truth * count));
+      if (!count) continue;
+      const double err = std::abs(sd - ss) / std::max(ss, 0.01 * e.mean_truth * count);
+      if (err > q.worst_block && getenv("BC6H_WORST"))
+        std::printf("worst block so far (%d, %d): mean float %.4g decoded %.4g (%.2f%%)\n", bx, by, ss / count,
+                    sd / count, 100 * err);
+      if (err > q.worst_block && getenv("BC6H_WORST"))
+        for (int j = by; j < std::min(by + 4, rows); ++j) {
+          for (int i = bx; i < std::min(bx + 4, n); ++i) {
+            const size_t t = size_t(j) * n + i;
+            std::printf("  %9.4g > %9.4g |", lumClamped(&src[t * 3]), lum(&dec[t * 3]));
+          }
+          std::printf("\n");
+        }
+      q.worst_block = std::max(q.worst_block, err);
     }
   return q;
 }

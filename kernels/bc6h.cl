@@ -14,25 +14,35 @@
 //     by weighted least squares given each texel's interpolation weight (not at all when ranking partitions).
 // Every candidate mode quantises those endpoints (deltas clamped to their range), decodes its palette exactly as a
 // decoder does and picks each texel's index by the smallest error E = (dY)^2 + wc |dRGB|^2 (linear; dY the
-// luminance error, wc = 0.03 min((max m / (m_i + 0.05 max m))^2, 400): an RGB term that a dim texel beside a sun
-// weighs up to 400 times more, so that its colour holds without giving up the bright texels' luminance). The index
-// searched is the one nearest the texel's least-squares place along the line (that E, linearised in the
+// luminance error, wc = 0.03 min((max m / (m_i + f max m))^2, 10^4) with f = 0.05, or 0.005 in a block that spans
+// more than a factor 1000 (a sun and its sky): an RGB term that a dim texel beside a bright one weighs up to 400
+// (beside a sun 10^4) times more, so that its colour holds without giving up the bright texels' luminance). The
+// index searched is the one nearest the texel's least-squares place along the line (that E, linearised in the
 // unquantised domain) and its neighbours, one either side (two in a block that spans more than a factor 16). The
-// block's score is the sum of E. The best of the one-region modes (11..14) is refined by a descent on its quantised
-// endpoints (bc6h_refine) unless it is within 0.2% rms; where it is above 2% rms, or the block spans more than a
-// factor 16, the two-region modes 1..10 are tried: on every one of the 32 partitions in a block that spans more than
-// a factor 16, else on the two whose unquantised fits leave the least weighted residual; the best of them refined
-// too, and the block keeps the lower error.
+// block's score is the sum of E plus 4 (dS)^2, dS the amount by which the decoded block's sum of Y misses the
+// float block's by more than 2%: so the block's mean (its light) holds. The best of the one-region modes (11..14)
+// is refined by a descent on its quantised endpoints (bc6h_refine) unless it is within 0.2% rms; where it is above
+// 2% rms, or the block spans more than a factor 16, the two-region modes 1..10 are tried on the partitions whose
+// unquantised fits leave the least weighted residual (the best 4 in a block that spans more than a factor 16, else
+// 2; all 32 measured no better); the best of them refined too, and the block keeps the lower score. Last,
+// bc6h_balance moves single indices by one step while the block's mean is off by more than 2%.
 // Values outside [0, 65504] are clamped (negatives to 0); each clamped channel value is counted.
 
-// The score's weights (E above): luminance, RGB, the RGB term's floor and cap (wc); the squared error (relative to
-// the block's sum of E at zero) past which two regions are tried, and under which the one-region descent is skipped.
+// The score's weights (E above): luminance, RGB, the RGB term's floor (in a sun's block: one spanning BC6H_SUN) and
+// cap (wc); the squared error (relative to the block's sum of E at zero) past which two regions are tried, and under
+// which the one-region descent is skipped; the block mean's tolerance and weight; the partitions tried in a block
+// spanning more than a factor 16.
 #define BC6H_LUMA 1.0f
 #define BC6H_CHROMA 0.03f
 #define BC6H_REL 0.05f
-#define BC6H_RELMAX 400.0f
+#define BC6H_REL_SUN 0.005f
+#define BC6H_SUN 1000.0f
+#define BC6H_RELMAX 1e4f
 #define BC6H_TWO_T 4e-4f
 #define BC6H_GOOD 4e-6f
+#define BC6H_MEAN 0.02f
+#define BC6H_MEANW 4.0f
+#define BC6H_FAR_SHAPES 4
 constant float kBc6hLuma[3] = {0.2126f, 0.7152f, 0.0722f};
 constant int kBc6hW3[8] = {0, 9, 18, 27, 37, 46, 55, 64};
 constant int kBc6hW4[16] = {0, 4, 9, 13, 17, 21, 26, 30, 34, 38, 43, 47, 51, 55, 60, 64};
@@ -76,6 +86,7 @@ typedef struct {
   float w[16];     // least-squares weights
   float wc[16];    // the weight of a texel's RGB error beside its luminance error
   int far;         // the block spans more than a factor 16
+  float ysum;      // the block's sum of luminance
 } Bc6hTexels;
 
 // Endpoints a, b (in t) of the texels in `mask`, anchor texel nearer a, refitted `refits` times; returns the
@@ -155,8 +166,62 @@ typedef struct {
   float err;
 } Bc6hCandidate;
 
+// The palette of candidate c in mode m as a decoder decodes it, and each region's line (first endpoint, direction) in
+// the unquantised domain.
+void bc6h_palette(int m, const Bc6hCandidate* c, float pal[2][16][3], float lineA[2][3], float lineD[2][3]) {
+  const int regions = kBc6hModes[m][1], eb = kBc6hModes[m][3], steps = regions == 2 ? 8 : 16;
+  for (int r = 0; r < regions; ++r)
+    for (int ch = 0; ch < 3; ++ch) {
+      const int ua = bc6h_unquantize(c->full[2 * r][ch], eb), ub = bc6h_unquantize(c->full[2 * r + 1][ch], eb);
+      lineA[r][ch] = (float)ua;
+      lineD[r][ch] = (float)(ub - ua);
+      for (int i = 0; i < steps; ++i) {
+        const int w = steps == 16 ? kBc6hW4[i] : kBc6hW3[i];
+        pal[r][i][ch] = bc6h_half_to_float((((64 - w) * ua + w * ub + 32) >> 6) * 31 >> 6);
+      }
+    }
+}
+
+// A texel's error E against palette entry p.
+inline float bc6h_texel_error(const Bc6hTexels* px, int i, const float p[3], float* dy) {
+  const float d0 = p[0] - px->v[i][0], d1 = p[1] - px->v[i][1], d2 = p[2] - px->v[i][2];
+  *dy = 0.2126f * d0 + 0.7152f * d1 + 0.0722f * d2;
+  return BC6H_LUMA * *dy * *dy + px->wc[i] * (d0 * d0 + d1 * d1 + d2 * d2);
+}
+
+// Keeps the block's mean luminance within BC6H_MEAN of the float block's: while the decoded sum of Y is off by more,
+// moves the one index by one step that brings it nearer at the least cost in E per unit; the endpoints stay.
+void bc6h_balance(const Bc6hTexels* px, int m, uint partition, int anchor, Bc6hCandidate* c) {
+  const int regions = kBc6hModes[m][1], steps = regions == 2 ? 8 : 16;
+  float pal[2][16][3], lineA[2][3], lineD[2][3], e[16], dy[16], sum = 0.0f;
+  bc6h_palette(m, c, pal, lineA, lineD);
+  for (int i = 0; i < 16; ++i) {
+    e[i] = bc6h_texel_error(px, i, pal[(partition >> i) & 1u][c->idx[i]], &dy[i]);
+    sum += dy[i];
+  }
+  for (int it = 0; it < 16 && fabs(sum) > BC6H_MEAN * px->ysum; ++it) {
+    float bestCost = 3.4e38f, bestE = 0.0f, bestD = 0.0f;
+    int bi = -1, bk = 0;
+    for (int i = 0; i < 16; ++i) {
+      const int r = (partition >> i) & 1u;
+      const int top = (i == 0 || (regions == 2 && i == anchor)) ? steps / 2 : steps;
+      const int k = c->idx[i] + (sum > 0.0f ? -1 : 1);  // palettes need not be ordered by Y: checked below
+      if (k < 0 || k >= top) continue;
+      float d;
+      const float ek = bc6h_texel_error(px, i, pal[r][k], &d);
+      const float gain = fabs(sum) - fabs(sum - dy[i] + d);
+      if (gain <= 0.0f) continue;
+      const float cost = (ek - e[i]) / gain;
+      if (cost < bestCost) { bestCost = cost; bi = i; bk = k; bestE = ek; bestD = d; }
+    }
+    if (bi < 0) break;
+    sum += bestD - dy[bi];
+    c->idx[bi] = bk, e[bi] = bestE, dy[bi] = bestD;
+  }
+}
+
 // Mode m with endpoints c->full: the stored fields, the palette decoded as a decoder does, each texel's index;
-// c->err is the linear RGB squared error, or 3.4e38 when a delta does not fit the mode.
+// c->err is the block's score (the sum of E and the block mean's term), or 3.4e38 when a delta does not fit the mode.
 void bc6h_score(const Bc6hTexels* px, int m, uint partition, int anchor, Bc6hCandidate* c) {
   const int regions = kBc6hModes[m][1], transformed = kBc6hModes[m][2], eb = kBc6hModes[m][3];
   const int ends = 2 * regions, steps = regions == 2 ? 8 : 16;
@@ -170,26 +235,13 @@ void bc6h_score(const Bc6hTexels* px, int m, uint partition, int anchor, Bc6hCan
       c->q[k * 3 + ch] = transformed ? delta & ((1 << db) - 1) : c->full[k][ch];
     }
   }
-  float pal[2][16][3], lineA[2][3], lineD[2][3], lineInv[2];
-  for (int r = 0; r < regions; ++r) {
-    float dd = 0.0f;
-    for (int ch = 0; ch < 3; ++ch) {
-      const int ua = bc6h_unquantize(c->full[2 * r][ch], eb), ub = bc6h_unquantize(c->full[2 * r + 1][ch], eb);
-      lineA[r][ch] = (float)ua;
-      lineD[r][ch] = (float)(ub - ua);
-      dd += lineD[r][ch] * lineD[r][ch];
-      for (int i = 0; i < steps; ++i) {
-        const int w = steps == 16 ? kBc6hW4[i] : kBc6hW3[i];
-        pal[r][i][ch] = bc6h_half_to_float((((64 - w) * ua + w * ub + 32) >> 6) * 31 >> 6);
-      }
-    }
-    lineInv[r] = dd > 0.0f ? (float)(steps - 1) / dd : 0.0f;
-  }
-  float err = 0.0f;
+  float pal[2][16][3], lineA[2][3], lineD[2][3];
+  bc6h_palette(m, c, pal, lineA, lineD);
+  float err = 0.0f, sumDy = 0.0f;
   for (int i = 0; i < 16; ++i) {
     const int r = (partition >> i) & 1u;
     const int top = (i == 0 || (regions == 2 && i == anchor)) ? steps / 2 : steps;
-    float best = 3.4e38f;
+    float best = 3.4e38f, bestDy = 0.0f;
     int bi = 0;
     // The texel's least-squares place along the line (E linearised in the unquantised domain), and its neighbours by
     // the exact E: one either side, two in a block that spans a lot (px->far).
@@ -204,15 +256,17 @@ void bc6h_score(const Bc6hTexels* px, int m, uint partition, int anchor, Bc6hCan
     const int k0 = clamp((int)(p + 0.5f), 0, top - 1);
     const int kLo = max(k0 - (px->far ? 2 : 1), 0), kHi = min(k0 + (px->far ? 2 : 1), top - 1);
     for (int k = kLo; k <= kHi; ++k) {
-      const float d0 = pal[r][k][0] - px->v[i][0], d1 = pal[r][k][1] - px->v[i][1], d2 = pal[r][k][2] - px->v[i][2];
-      const float dy = 0.2126f * d0 + 0.7152f * d1 + 0.0722f * d2;
-      const float d = BC6H_LUMA * dy * dy + px->wc[i] * (d0 * d0 + d1 * d1 + d2 * d2);
-      if (d < best) { best = d; bi = k; }
+      float dy;
+      const float d = bc6h_texel_error(px, i, pal[r][k], &dy);
+      if (d < best) { best = d; bi = k; bestDy = dy; }
     }
     c->idx[i] = bi;
     err += best;
+    sumDy += bestDy;
   }
-  c->err = err;
+  // The block mean's error beyond BC6H_MEAN (bc6h_balance), weighed as BC6H_MEANW texels that far off each.
+  const float over = fmax(fabs(sumDy) - BC6H_MEAN * px->ysum, 0.0f);
+  c->err = err + BC6H_MEANW * over * over;
 }
 
 // Quantises the endpoints e (in the unquantised domain) for mode m, the deltas clamped to their range, and scores.
@@ -308,12 +362,14 @@ kernel void bc6h_encode(global const float* rgb, global const int4* images, glob
   const int far = top > 16.0f * lo;
   px.far = far;
   for (int i = 0; i < 16; ++i) {
-    const float r = top / (px.w[i] + BC6H_REL * top + 1e-30f);
+    const float r = top / (px.w[i] + (top > BC6H_SUN * lo ? BC6H_REL_SUN : BC6H_REL) * top + 1e-30f);
     px.wc[i] = BC6H_CHROMA * fmin(r * r, BC6H_RELMAX);
     const float y = 0.2126f * px.v[i][0] + 0.7152f * px.v[i][1] + 0.0722f * px.v[i][2];
     energy += BC6H_LUMA * y * y;
     for (int c = 0; c < 3; ++c) energy += px.wc[i] * px.v[i][c] * px.v[i][c];
   }
+  px.ysum = 0.0f;
+  for (int i = 0; i < 16; ++i) px.ysum += 0.2126f * px.v[i][0] + 0.7152f * px.v[i][1] + 0.0722f * px.v[i][2];
   for (int i = 0; i < 16; ++i) px.w[i] = (px.w[i] + 0.03f * top) * (px.w[i] + 0.03f * top) + 1e-30f;
 
   Bc6hCandidate best, cand;
@@ -329,20 +385,26 @@ kernel void bc6h_encode(global const float* rgb, global const int4* images, glob
   if (far || best.err > BC6H_TWO_T * energy) {
     // The two partitions whose unquantised fits leave the least residual, every two-region mode on each, the best
     // refined; it replaces the one-region block when its error is lower.
-    float r0 = 3.4e38f, r1 = 3.4e38f;
-    int s0 = 0, s1 = 0;
-    for (int s = 0; s < 32 && !far; ++s) {
+    const int tries = far ? BC6H_FAR_SHAPES : 2;
+    float rank[BC6H_FAR_SHAPES];
+    int shape[BC6H_FAR_SHAPES];
+    for (int k = 0; k < tries; ++k) rank[k] = 3.4e38f, shape[k] = k;
+    for (int s = 0; s < 32; ++s) {
       const uint p = partitions[s];
       float a[3], b[3];
-      const float res = bc6h_fit(&px, ~p & 0xFFFFu, 0, 8, 0, a, b) + bc6h_fit(&px, p, anchors[s], 8, 0, a, b);
-      if (res < r0) { r1 = r0; s1 = s0; r0 = res; s0 = s; }
-      else if (res < r1) { r1 = res; s1 = s; }
+      float res = bc6h_fit(&px, ~p & 0xFFFFu, 0, 8, 0, a, b) + bc6h_fit(&px, p, anchors[s], 8, 0, a, b);
+      int at = s;
+      for (int k = 0; k < tries; ++k)  // insert into the ranking, best first
+        if (res < rank[k]) {
+          const float rr = rank[k]; const int ss = shape[k];
+          rank[k] = res, shape[k] = at, res = rr, at = ss;
+        }
     }
     Bc6hCandidate two;
     two.err = 3.4e38f;
     int twoMode = 0, twoShape = 0;
-    for (int k = 0; k < (far ? 32 : 2); ++k) {
-      const int s = far ? k : k == 0 ? s0 : s1;
+    for (int k = 0; k < tries; ++k) {
+      const int s = shape[k];
       const uint p = partitions[s];
       bc6h_fit(&px, ~p & 0xFFFFu, 0, 8, 2, e[0], e[1]);
       bc6h_fit(&px, p, anchors[s], 8, 2, e[2], e[3]);
@@ -354,6 +416,7 @@ kernel void bc6h_encode(global const float* rgb, global const int4* images, glob
     if (two.err < 3.4e38f) bc6h_refine(&px, twoMode, partitions[twoShape], anchors[twoShape], far, &two);
     if (two.err < best.err) { best = two; bestMode = twoMode; bestShape = twoShape; bestAnchor = anchors[twoShape]; }
   }
+  bc6h_balance(&px, bestMode, bestMode < 10 ? partitions[bestShape] : 0u, bestAnchor, &best);
   blocks[gid] = bc6h_pack(layout, bestMode, bestShape, bestAnchor, &best);
   clamped[gid] = nclamped;
 }

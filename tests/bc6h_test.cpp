@@ -280,13 +280,14 @@ TEST(Bc6hEncoder, RealMapLevelWithoutASun) {
   EXPECT_LT(m.worst_block, 0.03);
 }
 
-// A map with a sun does not (docs/bc6h.md): a block holding the sun and its sky spans too wide a range for one
-// line of 16 steps in the half-bit domain, and no two-region mode's deltas reach that far. These bounds hold what
-// the encoder measures now (relRMSE 3.07%, worst block 3.66%), so that it does not get worse.
+// A map with a sun keeps every block's mean within the 3% (the encoder holds each block's mean within 2%
+// where its endpoints allow, bc6h_balance) but not the relRMSE (docs/bc6h.md): a block holding the sun and its sky
+// spans too wide a range for one line of 16 steps in the half-bit domain, and no two-region mode's deltas reach
+// that far. The relRMSE bound holds what the encoder measures now (3.07%; worst block 2.12%).
 TEST(Bc6hEncoder, RealMapLevelWithASun) {
   const Measured m = realLevel("venice_sunset_512.hdr", 64);
   EXPECT_LT(m.rel_rmse, 0.035);
-  EXPECT_LT(m.worst_block, 0.04);
+  EXPECT_LT(m.worst_block, 0.03);
 }
 
 }  // namespace

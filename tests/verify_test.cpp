@@ -155,3 +155,46 @@ TEST(Verify, BlackConstantAndTinyBakesVerify) {
     EXPECT_FALSE(r.checks.empty()) << job;
   }
 }
+
+// A BC6H cube of a map with a sun: its error sits on a few texels beside the sun, so verify adds the storage's error
+// on the very texels it compares (host/products/storage_error.h), exact at a recorded subset size and bounded by the
+// worst stored texel at another; a level whose blocks were wiped misses its target.
+TEST(Verify, ABc6hCubeIsCheckedWithItsStorageErrorOnTheTexelsCompared) {
+  const fs::path d = test::scratchFolder("verify_bc6h");
+  std::ofstream(d / "job.yaml")
+      << "output_dir: .\njobs:\n  - name: v\n    input: " ENVBAKE_SOURCE_DIR "/tests/data/pedestrian_overpass_512.hdr\n"
+         "    cube_size: 64\n    dfg: false\n    formats: [{format: ktx2, pixel: bc6h}]\n";
+  ASSERT_EQ(run("bake -q " + (d / "job.yaml").string()), 0);
+  const fs::path job = d / "v";
+  for (int texels : {reference::kVerifySubsets[0], 200}) {
+    VerifyOptions opt;
+    opt.texels = texels;
+    const VerifyReport r = verifyBake(job.string(), opt);
+    size_t containers = 0;
+    for (const VerifyCheck& c : r.checks) {
+      EXPECT_TRUE(c.pass) << texels << " " << c.files << ": " << c.error << " > " << c.target << " " << c.note;
+      if (c.files.find("(bc6h)") == std::string::npos || c.level != 0) continue;
+      ++containers;
+      const bool exact = texels == reference::kVerifySubsets[0];
+      EXPECT_NE(c.note.find(exact ? "on these texels" : "bounded by the level's worst texel"), std::string::npos)
+          << c.note;
+      std::printf("[ measured ] verify --texels %d, BC6H level 0: relRMSE %.3f%%, target %.3f%% (%s)\n", texels,
+                  100 * c.error, 100 * c.target, c.note.c_str());
+    }
+    EXPECT_EQ(containers, 1u);
+  }
+  // Wipe level 0's blocks (the KTX2 level index: level 0's byteOffset and byteLength at bytes 80 and 88).
+  const fs::path ktx = job / "specular.ktx2";
+  std::fstream f(ktx, std::ios::in | std::ios::out | std::ios::binary);
+  ASSERT_TRUE(f) << ktx;
+  uint64_t at = 0, length = 0;
+  f.seekg(80), f.read(reinterpret_cast<char*>(&at), 8), f.read(reinterpret_cast<char*>(&length), 8);
+  f.seekp(std::streamoff(at)), f.write(std::string(length, '\0').data(), std::streamsize(length));
+  f.close();
+  VerifyOptions opt;
+  opt.texels = reference::kVerifySubsets[0];
+  const VerifyReport r = verifyBake(job.string(), opt);
+  for (const VerifyCheck& c : r.checks)
+    if (c.files.find("(bc6h)") != std::string::npos) EXPECT_EQ(c.pass, c.level != 0) << c.level << " " << c.note;
+  EXPECT_FALSE(r.ok());
+}

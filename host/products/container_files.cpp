@@ -6,7 +6,6 @@
 
 #include "batch/path_template.h"
 #include "core/conventions.h"
-#include "core/luminance_error.h"
 #include "core/stopwatch.h"
 #include "gpu/opencl_runtime.h"
 #include "io/cube_orientation.h"
@@ -14,6 +13,7 @@
 #include "io/gpu_pixels.h"
 #include "io/gpu_texture_decode.h"
 #include "io/ktx2_writer.h"
+#include "products/storage_error.h"
 #include "stages/bc6h_encode.h"
 
 namespace envbake {
@@ -27,26 +27,16 @@ struct Packed {
   GpuTexture texture;
   size_t clamped_values = 0;
   double encode_ms = 0;
-  std::vector<double> level_rel_rmse;  // per level: the stored luminance against the float level (relRMSE)
 };
 
-// The storage's own error per level: the packed images decoded again and compared with the floats.
-std::vector<double> storageErrors(const GpuTexture& t, const std::vector<std::vector<const float*>>& images) {
-  std::vector<double> out;
-  for (int k = 0; k < t.levels(); ++k) {
-    const int w = t.levelWidth(k), h = t.levelHeight(k);
-    std::vector<double> y, truth;
-    for (int f = 0; f < t.faces; ++f) {
-      const std::vector<float> dec = decodeImage(t.pixel, t.images[k][f], w, h);
-      const float* in = images[k][f];
-      for (size_t i = 0; i < size_t(w) * h; ++i) {
-        y.push_back(luminance(dec[3 * i], dec[3 * i + 1], dec[3 * i + 2]));
-        truth.push_back(luminance(in[3 * i], in[3 * i + 1], in[3 * i + 2]));
-      }
-    }
-    out.push_back(luminanceError(y, truth).rel_rmse);
+// Level k of a cube texture, decoded again and put back in envbake's frame (each frame is its own inverse).
+CubeMap decodedLevel(const GpuTexture& t, int k, CubeFrame frame) {
+  CubeMap c(t.levelWidth(k));
+  for (int f = 0; f < 6; ++f) {
+    const std::vector<float> dec = decodeImage(t.pixel, t.images[k][f], c.size, c.size);
+    std::copy(dec.begin(), dec.end(), c.at(f, 0, 0));
   }
-  return out;
+  return cubeInFrame(c, frame);
 }
 
 // images[level][face] RGB floats of the sizes t describes, into t's pixel format.
@@ -72,7 +62,6 @@ Packed pack(ClRuntime& cl, GpuTexture t, const std::vector<std::vector<const flo
       }
   }
   p.encode_ms = sw.ms();
-  p.level_rel_rmse = storageErrors(t, images);
   p.texture = std::move(t);
   return p;
 }
@@ -141,7 +130,7 @@ void writeCubeContainers(const ProductContext& cx, const std::string& product, c
     json info = json::array();
     for (size_t k = 0; k < levels.size(); ++k) {
       info.push_back(levels[k].info);
-      info.back()["storage_rel_rmse"] = p.level_rel_rmse[k];
+      addStorageError(info.back(), storageError(decodedLevel(p.texture, int(k), f.frame), *levels[k].cube));
     }
     e["level_info"] = info;
     if (p.clamped_values)

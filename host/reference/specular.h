@@ -49,6 +49,9 @@ std::vector<std::array<double, 3>> prefilteredTexels(const SourceTexels& src, in
 // else about `subset` texels: per face its 4 corners, a stratified set along each edge and a jittered stratified
 // grid of the interior (the same set for a given n).
 std::vector<TexelId> texelSubset(int n, size_t subset, int allBelow = 16);
+// The subset sizes `envbake verify --texels` takes by default (600) and in the tests (150). A bake records its
+// storage's error on exactly these subsets (host/products/storage_error.h).
+inline constexpr std::array<int, 2> kVerifySubsets{150, 600};
 // Luminance errors of a baked level at the given texels against their reference values (host/core/luminance_error.h:
 // relRMSE, and the worst texel relative to max(Y_true, 1% of the mean Y_true)); worst indexes texels.
 using TexelErrors = LuminanceError;

@@ -273,8 +273,33 @@ const std::vector<CubeMap>& containerLevels(Context& cx, const ManifestFile& f) 
   return cx.containers[f.path] = std::move(levels);
 }
 
+// The storage's own error on `count` compared texels of a level (relative to meanTruth, their mean reference
+// luminance), from what the bake recorded (host/products/storage_error.h): exact for the subset sizes it recorded,
+// or when every texel is compared; else bounded by the level's worst stored texel; from manifests that predate
+// those fields, the whole level's relRMSE. note says which.
+double storageOnTexels(const nlohmann::ordered_json& info, int texels, bool everyTexel, double meanTruth, std::string& note) {
+  if (meanTruth <= 0) return 0;
+  const auto* subsets = info.contains("storage_subset_rms") ? &info["storage_subset_rms"] : nullptr;
+  const std::string key = std::to_string(texels);
+  if (subsets && subsets->contains(key)) {
+    note = "on these texels";
+    return (*subsets)[key].get<double>() / meanTruth;
+  }
+  if (everyTexel && info.contains("storage_rms")) {
+    note = "on every texel";
+    return info["storage_rms"].get<double>() / meanTruth;
+  }
+  if (info.contains("storage_max_abs")) {
+    note = "bounded by the level's worst texel (the bake recorded it on " + std::to_string(reference::kVerifySubsets[0]) +
+           " and " + std::to_string(reference::kVerifySubsets[1]) + " texels)";
+    return info["storage_max_abs"].get<double>() / meanTruth;
+  }
+  note = "the whole level's";
+  return info.value("storage_rel_rmse", 0.0);
+}
+
 // Compares the level of every ktx2 and dds file of the product with its reference values. The target includes the
-// storage's own error, which the bake measured per level and recorded (level_info[].storage_rel_rmse).
+// storage's own error on the texels compared (storageOnTexels).
 void checkContainers(Context& cx, Product product, int level, int n, const std::vector<TexelId>& ids,
                      const Truth& truth, double target) {
   const int k = std::max(level, 0);
@@ -287,18 +312,22 @@ void checkContainers(Context& cx, Product product, int level, int n, const std::
       const std::vector<CubeMap>& levels = containerLevels(cx, f);
       if (k >= int(levels.size()) || levels[k].size != n)
         throw std::runtime_error(f.path + ": holds no level " + std::to_string(k) + " of face size " + std::to_string(n));
-      double q = f.json.contains("level_info") ? f.json["level_info"][k].value("storage_rel_rmse", 0.0) : 0.0;
+      double q = 0;
+      std::string how = "on these texels";
       Truth stored = truth;
-      if (*f.image_format == ImageFormat::Env) {  // RGBD PNGs, Babylon's preset: the reference as they hold it
+      const bool env = *f.image_format == ImageFormat::Env;
+      if (env) {  // RGBD PNGs, Babylon's preset: the reference as they hold it
         ReadCube rgbd;
         rgbd.ldr = true, rgbd.preset = ldrPreset(PngPreset::Babylon);
         std::tie(stored, q) = storedTruth(truth, FileGroup{ImageFormat::Png, OutputLayout::Faces, "uint8", {}}, rgbd);
       }
       const reference::TexelErrors e = reference::compareTexels(levels[k], ids, stored);
+      if (!env && f.json.contains("level_info"))
+        q = storageOnTexels(f.json["level_info"][k], cx.opt.texels, ids.size() == size_t(6) * n * n, e.mean_truth, how);
       c.error = e.rel_rmse, c.worst = e.max_rel_error, c.compared = ids.size();
       c.worst_at = ids.empty() ? "" : texelName(ids[e.worst]);
       c.target = target + q;
-      if (q > 0) c.note = "target includes the storage's own error " + pct(q);
+      if (q > 0) c.note = "target includes the storage's own error " + how + ", " + pct(q);
       if (e.mean_truth == 0) c.measure = "max abs", c.error = c.worst = e.max_abs_error, c.target = 1e-6;
     });
   }

@@ -20,18 +20,22 @@
 // Each file is compared as it is stored: a half EXR against the reference with channels clamped at 65504 (what
 // half clamping keeps), RGBM / RGBD PNG against the reference clipped at the preset's top, with the encoding's
 // documented precision bound added to the target (host/io/ldr_encoding.h), RGBE (.hdr) with 2^-7 added. Lat-long
-// (layout: equirect) files are resamples of the cube and are only checked for non-finite values. Every listed file
-// must exist and hold finite values.
+// (layout: equirect) files are resamples of the cube and are only checked for non-finite values. A KTX2 or DDS
+// level (BC6H included) has the storage's own error on the very texels compared added to its target: the bake
+// recorded it for these subset sizes (host/products/storage_error.h); at another --texels it is bounded by the
+// level's worst stored texel instead, which is looser. Every listed file must exist and hold finite values.
 #pragma once
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "reference/specular.h"
+
 namespace envbake {
 
 struct VerifyOptions {
-  int texels = 600;        // reference texels per level above face 16 (more: slower, tighter)
+  int texels = reference::kVerifySubsets[1];  // reference texels per level above face 16 (more: slower, tighter)
   std::string input;       // the input's path, when it moved since the bake ("" = the manifest's)
   std::string device = "auto";  // OpenCL device, only to regenerate a procedural input
 };
