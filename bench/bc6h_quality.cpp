@@ -11,7 +11,8 @@
 //       |mean Y decoded - mean Y float| / mean Y float over the 4x4 blocks (the mean floored at 1% of the level's
 //       mean), the same texels left out; CLAMPED: channel values the encoder clamped; HALF_FLOOR: the relRMSE of
 //       the float level rounded to half floats, what no BC6H encoding can beat. With $BC6H_TOP = N, the N blocks
-//       that hold the most squared luminance error, texel by texel (float > decoded). Then per map:
+//       that hold the most squared luminance error, texel by texel (float > decoded); with $BC6H_WORST set, each
+//       block that is the worst by mean so far, its texels' luminance (float > decoded). Then per map:
 //         chain MAP TEXELS ENCODE_MS MS_PER_MTEXEL CPU_MS
 //       for the whole chain encoded in one call (the fastest of three; CPU_MS: the process's CPU time per call,
 //       all of the OpenCL runtime's threads). With CROP_DIR, CROP_DIR/crop_<map>.png: 16 x 16 texels of level 0
