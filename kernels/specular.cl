@@ -51,11 +51,40 @@ inline float3 read_level(global const float4* pyr, int offset, int np, int face,
   return mix(top, bottom, fy);
 }
 
-// sum over bright points of energy * c / t^2 (the lobe without its constant alpha^2 / pi).
-inline float3 bright_sum(float3 r, global const float4* dir, global const float4* energy, int count, float a2) {
+// sum over bright texels of energy * c / t^2 (the lobe without its constant alpha^2 / pi), each texel a point at its
+// centre where the lobe is resolved by it. Where it is not (alpha < 4 rho, rho = du.w its angular half-diagonal) and
+// the texel lies within 17 rho of r, the point is replaced by the lobe's mean over the texel's area: an m x m grid of
+// directions dir + s du + t dv, s, t in (-1, 1), m = ceil(16 rho / max(alpha, theta - rho)) (at most 16; theta the
+// angle from r to the centre), so the grid's step is at most 1/8 of the lobe's scale there, as in the CPU
+// reference (host/reference/specular.cpp). 1 - c = |r - l|^2 / 2 (c itself is too coarse in float next to 1 for
+// such lobes). The texel's solid angle is about uniform over that grid.
+inline float bright_lobe(float3 r, float3 l, float a2) {
+  const float3 e = r - l;
+  const float omc = 0.5f * dot(e, e), c = 1.0f - omc;
+  if (c <= 0.0f) return 0.0f;
+  const float t = 0.5f * omc + 0.5f * a2 * (1.0f + c);
+  return c / (t * t);
+}
+
+inline float3 bright_sum(float3 r, global const float4* dir, global const float4* energy, global const float4* du,
+                         global const float4* dv, int count, float a2) {
   float3 acc = (float3)(0.0f);
   for (int k = 0; k < count; ++k) {
     const float c = dot(r, dir[k].xyz);
+    const float rho = du[k].w, reach = 17.0f * rho;
+    if (a2 < 16.0f * rho * rho && c > 1.0f - 0.5f * reach * reach) {
+      const float3 d = dir[k].xyz, u = du[k].xyz, v = dv[k].xyz;
+      const float scale = fmax(sqrt(a2), length(r - d) - rho);
+      const int m = clamp((int)ceil(16.0f * rho / scale), 1, 16);
+      float s = 0.0f;
+      for (int y = 0; y < m; ++y)
+        for (int x = 0; x < m; ++x) {
+          const float sx = (2.0f * x + 1.0f) / m - 1.0f, sy = (2.0f * y + 1.0f) / m - 1.0f;
+          s += bright_lobe(r, normalize(d + sx * u + sy * v), a2);
+        }
+      acc += energy[k].xyz * (s / (float)(m * m));
+      continue;
+    }
     if (c <= 0.0f) continue;
     const float t = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
     acc += energy[k].xyz * (c / (t * t));
@@ -69,7 +98,8 @@ inline float3 texel_direction(int face, int i, int j, int n) {
 
 kernel void specular_fis(global const float4* pyr, global const int* offsets, int levels, global const float4* samples,
                          int count, float lod_offset, global const float4* bright_dir,
-                         global const float4* bright_energy, int bright_count, float a2, float bright_scale, int n,
+                         global const float4* bright_energy, global const float4* bright_du,
+                         global const float4* bright_dv, int bright_count, float a2, float bright_scale, int n,
                          global float4* dst) {
   const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
   if (i >= n || j >= n) return;
@@ -96,13 +126,14 @@ kernel void specular_fis(global const float4* pyr, global const int* offsets, in
     wsum += l.z;
   }
   float3 val = wsum > 0.0f ? sum / wsum : (float3)(0.0f);
-  if (bright_count > 0) val += bright_scale * bright_sum(r, bright_dir, bright_energy, bright_count, a2);
+  if (bright_count > 0) val += bright_scale * bright_sum(r, bright_dir, bright_energy, bright_du, bright_dv, bright_count, a2);
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
 }
 
 kernel void specular_quadrature(global const float4* pyr, int offset, int np, global const float4* texels,
                                 global const float4* bright_dir, global const float4* bright_energy,
-                                int bright_count, float a2, int n, global float4* dst) {
+                                global const float4* bright_du, global const float4* bright_dv, int bright_count,
+                                float a2, int n, global float4* dst) {
   const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
   if (i >= n || j >= n) return;
   const float3 r = texel_direction(face, i, j, n);
@@ -123,7 +154,7 @@ kernel void specular_quadrature(global const float4* pyr, int offset, int np, gl
         den += w;
       }
     }
-  if (bright_count > 0) num += bright_sum(r, bright_dir, bright_energy, bright_count, a2);
+  if (bright_count > 0) num += bright_sum(r, bright_dir, bright_energy, bright_du, bright_dv, bright_count, a2);
   const float3 val = den > 0.0f ? num / den : (float3)(0.0f);
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
 }

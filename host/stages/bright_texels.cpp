@@ -10,9 +10,10 @@ namespace envbake {
 
 namespace {
 
-// The split over any set of texels: luminance y, solid angle omega(k), direction dir(k), radiance rgb(k).
-template <class Omega, class Dir, class Rgb>
-BrightSplit split(size_t n, Omega omega, Dir dir, Rgb rgb, double thresholdOverMean, size_t maxTexels) {
+// The split over any set of texels: luminance y, solid angle omega(k), direction dir(k), radiance rgb(k), and the
+// texel's half extents axes(k, du, dv).
+template <class Omega, class Dir, class Rgb, class Axes>
+BrightSplit split(size_t n, Omega omega, Dir dir, Rgb rgb, Axes axes, double thresholdOverMean, size_t maxTexels) {
   BrightSplit s;
   s.keep.assign(n, 1.0f);
   std::vector<double> y(n);
@@ -59,6 +60,9 @@ BrightSplit split(size_t n, Omega omega, Dir dir, Rgb rgb, double thresholdOverM
     const Vec3 d = dir(k);
     BrightTexel b{};
     b.dir = glm::vec3(d);
+    Vec3 du, dv;
+    axes(k, du, dv);
+    b.du = glm::vec3(du), b.dv = glm::vec3(dv);
     const float* p = rgb(k);
     for (int c = 0; c < 3; ++c) b.energy[c] = float(p[c] * (1.0 - keep) * w);
     s.texels.push_back(b);
@@ -81,7 +85,14 @@ BrightSplit splitBrightTexels(const EquirectImage& img, double thresholdOverMean
       [&](size_t k) {
         return rotateY(equirectDirection((int(k % w) + 0.5) / w, (int(k / w) + 0.5) / h), img.yaw_deg);
       },
-      [&](size_t k) { return &img.rgb[3 * k]; }, thresholdOverMean, maxTexels);
+      [&](size_t k) { return &img.rgb[3 * k]; },
+      [&](size_t k, Vec3& du, Vec3& dv) {
+        const double u = (int(k % w) + 0.5) / w, v = (int(k / w) + 0.5) / h;
+        auto at = [&](double uu, double vv) { return rotateY(equirectDirection(uu, vv), img.yaw_deg); };
+        du = 0.5 * (at(u + 0.5 / w, v) - at(u - 0.5 / w, v));
+        dv = 0.5 * (at(u, v + 0.5 / h) - at(u, v - 0.5 / h));
+      },
+      thresholdOverMean, maxTexels);
 }
 
 BrightSplit splitBrightTexels(const CubeMap& cube, double thresholdOverMean, size_t maxTexels) {
@@ -95,7 +106,15 @@ BrightSplit splitBrightTexels(const CubeMap& cube, double thresholdOverMean, siz
         const int f = int(k / (size_t(n) * n)), j = int(k / n % n), i = int(k % n);
         return glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
       },
-      [&](size_t k) { return &cube.rgb[3 * k]; }, thresholdOverMean, maxTexels);
+      [&](size_t k) { return &cube.rgb[3 * k]; },
+      [&](size_t k, Vec3& du, Vec3& dv) {
+        const int f = int(k / (size_t(n) * n)), j = int(k / n % n), i = int(k % n);
+        const double a = texelCoord(i, n), b = texelCoord(j, n), e = 1.0 / n;
+        auto at = [&](double aa, double bb) { return glm::normalize(cubeDirection(f, aa, bb)); };
+        du = 0.5 * (at(a + e, b) - at(a - e, b));
+        dv = 0.5 * (at(a, b + e) - at(a, b - e));
+      },
+      thresholdOverMean, maxTexels);
 }
 
 }  // namespace envbake

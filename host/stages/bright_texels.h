@@ -22,6 +22,9 @@ namespace envbake {
 struct BrightTexel {
   glm::vec3 dir;    // unit direction of the texel centre, in the environment's frame (yaw applied)
   float energy[3];  // bright radiance times the texel's exact solid angle
+  // Half the texel's extent along its two axes: dir +- du and dir +- dv are about its edge midpoints (unit
+  // directions' halved differences). The levels whose lobe is narrower than a texel integrate over this area.
+  glm::vec3 du, dv;
 };
 
 struct BrightSplit {

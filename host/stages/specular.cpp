@@ -128,15 +128,21 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
   src.pyramid_sizes = pyr.sizes;
   src.pyramid_offsets = pyr.offsets;
   clCall([&] {
-    std::vector<cl_float4> bdir, benergy;
+    std::vector<cl_float4> bdir, benergy, bdu, bdv;
     for (const BrightTexel& b : split.texels) {
       bdir.push_back({{b.dir.x, b.dir.y, b.dir.z, 0.f}});
       benergy.push_back({{b.energy[0], b.energy[1], b.energy[2], 0.f}});
+      // w: the texel's angular half-diagonal, about |du + dv| (kernels/specular.cl bright_sum).
+      const float rho = float(std::max(glm::length(b.du + b.dv), glm::length(b.du - b.dv)));
+      bdu.push_back({{b.du.x, b.du.y, b.du.z, rho}});
+      bdv.push_back({{b.dv.x, b.dv.y, b.dv.z, rho}});
     }
     src.bright_count = int(bdir.size());
     src.pyramid = upload(cl, pyr.rgba);
     src.bright_dir = upload(cl, bdir);
     src.bright_energy = upload(cl, benergy);
+    src.bright_du = upload(cl, bdu);
+    src.bright_dv = upload(cl, bdv);
     src.offsets = levelTable(cl, pyr.offsets, pyr.sizes);
     return 0;
   });
@@ -162,10 +168,12 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
       k.setArg(3, texels);
       k.setArg(4, src.bright_dir);
       k.setArg(5, src.bright_energy);
-      k.setArg(6, cl_int(src.bright_count));
-      k.setArg(7, a2);
-      k.setArg(8, cl_int(n));
-      k.setArg(9, dst);
+      k.setArg(6, src.bright_du);
+      k.setArg(7, src.bright_dv);
+      k.setArg(8, cl_int(src.bright_count));
+      k.setArg(9, a2);
+      k.setArg(10, cl_int(n));
+      k.setArg(11, dst);
       cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
     } else {
       const std::vector<cl_float4> table = fisTable(p.samples, p.alpha);
@@ -183,11 +191,13 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
       k.setArg(5, cl_float(lodOffset));
       k.setArg(6, src.bright_dir);
       k.setArg(7, src.bright_energy);
-      k.setArg(8, cl_int(src.bright_count));
-      k.setArg(9, a2);
-      k.setArg(10, cl_float(brightScale));
-      k.setArg(11, cl_int(n));
-      k.setArg(12, dst);
+      k.setArg(8, src.bright_du);
+      k.setArg(9, src.bright_dv);
+      k.setArg(10, cl_int(src.bright_count));
+      k.setArg(11, a2);
+      k.setArg(12, cl_float(brightScale));
+      k.setArg(13, cl_int(n));
+      k.setArg(14, dst);
       cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
     }
     CubeMap out = readCube(cl, dst, n);
@@ -206,6 +216,8 @@ SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSiz
   tail.bright_count = src.bright_count;
   tail.bright_dir = src.bright_dir;
   tail.bright_energy = src.bright_energy;
+  tail.bright_du = src.bright_du;
+  tail.bright_dv = src.bright_dv;
   tail.pyramid_sizes.assign(at, src.pyramid_sizes.end());
   for (size_t k = first; k < src.pyramid_offsets.size(); ++k) tail.pyramid_offsets.push_back(src.pyramid_offsets[k] - base);
   clCall([&] {

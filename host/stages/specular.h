@@ -50,7 +50,7 @@ struct SpecularSource {
   double pyramid_ms = 0;
   std::vector<int> pyramid_sizes;
   std::vector<size_t> pyramid_offsets;
-  cl::Buffer pyramid, offsets, bright_dir, bright_energy;
+  cl::Buffer pyramid, offsets, bright_dir, bright_energy, bright_du, bright_dv;
   int bright_count = 0;
   std::string level0_method;  // how level 0 was made, in words
 };
