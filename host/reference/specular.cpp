@@ -8,15 +8,17 @@
 // (size / scale)^2, where scale is the length over which w changes: about 2 alpha near R (the lobe is
 // alpha^2 / (alpha^2 + theta^2 / 4)^2 in the angle theta to R) and theta further out (where w falls as theta^-4).
 // So W_s sums the point rule over a quadtree of sub-rectangles: a rectangle with centre direction d and angular
-// radius rho (the largest angle from d to a corner) is split into 2 x 2 halves of its parameter ranges while
+// radius rho (the largest angle from d to a corner; a half of a rectangle's ranges has half its radius) is split
+// into 2 x 2 halves of its parameter ranges while
 //
-//   kSplit rho > max(2 alpha, angle(R, d) - rho),        kSplit = 16 (diameter below 1/8 of the local scale),
+//   kSplit rho > max(alpha, angle(R, d) - rho),        kSplit = 32,
 //
-// angle(R, d) - rho being a lower bound of the angle from R to the rectangle. Cells are then at most alpha / 8 in
-// radius around R and shrink no further than 1/16 of their distance from it, so a texel costs a few hundred cells
-// even for alpha = 1e-4 on a coarse source. A texel that is not split is the plain point rule over its stored
-// centre and solid angle: every texel farther than (kSplit + 1) rho_s from R, and every texel when
-// rho_s <= alpha / 8 (w is resolved by the texel grid).
+// angle(R, d) - rho being a lower bound of the angle from R to the rectangle. Cells are then at most alpha / 32 in
+// radius around R and about 1/32 of their distance from it further out (a point-rule error of about 0.04% on a
+// lone bright texel three texels from R, tests/reference_specular_test.cpp), so a texel costs a few thousand
+// cells at most, even for alpha = 1e-4 on a coarse source. A texel that is not split is the plain point rule over
+// its stored centre and solid angle: every texel farther than (kSplit + 1) rho_s from R, and every texel when
+// rho_s <= alpha / kSplit (w is resolved by the texel grid).
 #include "reference/specular.h"
 
 #include <algorithm>
