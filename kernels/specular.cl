@@ -51,6 +51,13 @@ inline float3 read_level(global const float4* pyr, int offset, int np, int face,
   return mix(top, bottom, fy);
 }
 
+// The texel of a bordered pyramid level of face size np that face coordinates (a, b) fall in.
+inline float3 read_texel(global const float4* pyr, int offset, int np, int face, float a, float b) {
+  const int stride = np + 2;
+  const int x = clamp((int)((a + 1.0f) * 0.5f * np), 0, np - 1), y = clamp((int)((b + 1.0f) * 0.5f * np), 0, np - 1);
+  return pyr[offset + (face * stride + y + 1) * stride + x + 1].xyz;
+}
+
 // sum over bright texels of energy * c / t^2 (the lobe without its constant alpha^2 / pi), each texel a point at its
 // centre where the lobe is resolved by it. Where it is not (alpha < 4 rho, rho = du.w its angular half-diagonal) and
 // the texel lies within 17 rho of r, the point is replaced by the lobe's mean over the texel's area: an m x m grid of
@@ -100,7 +107,7 @@ kernel void specular_fis(global const float4* pyr, global const int* offsets, in
                          int count, float lod_offset, global const float4* bright_dir,
                          global const float4* bright_energy, global const float4* bright_du,
                          global const float4* bright_dv, int bright_count, float a2, float bright_scale, int n,
-                         global float4* dst) {
+                         int nearest_base, global float4* dst) {
   const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
   if (i >= n || j >= n) return;
   const float3 r = texel_direction(face, i, j, n);
@@ -120,7 +127,10 @@ kernel void specular_fis(global const float4* pyr, global const int* offsets, in
     const float lod = clamp(l.w + lod_offset - 1.5f * native_log2(m), 0.0f, top);
     const int l0 = min((int)lod, levels - 2 < 0 ? 0 : levels - 2);
     const float fl = levels > 1 ? lod - l0 : 0.0f;
-    float3 v = read_level(pyr, offsets[l0], offsets[levels + l0], f, a, b);
+    // A lobe narrower than a base texel (nearest_base) reads the base's texels as the constant patches they are: a
+    // bilinear read would be another function of the map than the one the lobe integrates (the reference's).
+    float3 v = nearest_base && lod == 0.0f ? read_texel(pyr, offsets[0], offsets[levels], f, a, b)
+                                           : read_level(pyr, offsets[l0], offsets[levels + l0], f, a, b);
     if (fl > 0.0f) v = mix(v, read_level(pyr, offsets[l0 + 1], offsets[levels + l0 + 1], f, a, b), fl);
     sum += v * l.z;
     wsum += l.z;

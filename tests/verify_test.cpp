@@ -194,7 +194,10 @@ TEST(Verify, ABc6hCubeIsCheckedWithItsStorageErrorOnTheTexelsCompared) {
   VerifyOptions opt;
   opt.texels = reference::kVerifySubsets[0];
   const VerifyReport r = verifyBake(job.string(), opt);
-  for (const VerifyCheck& c : r.checks)
-    if (c.files.find("(bc6h)") != std::string::npos) EXPECT_EQ(c.pass, c.level != 0) << c.level << " " << c.note;
+  for (const VerifyCheck& c : r.checks) {
+    if (c.files.find("(bc6h)") != std::string::npos) {
+      EXPECT_EQ(c.pass, c.level != 0) << c.level << " " << c.note;
+    }
+  }
   EXPECT_FALSE(r.ok());
 }

@@ -98,6 +98,7 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
   // 2. Level 0 and the remainder's base cube (remainderBaseSize: n0, or 32 for smaller cubes): one pass of the
   // footprint kernel (two when the sizes differ), or the input cube's box filter.
   const int base = std::max(remainderBaseSize(n0), minBase);
+  src.base_at_source = 2 * base > (cube ? native->size : img.width / 4);  // narrowLobeBaseSize's bound
   CubeMap remainder;
   if (cube) {
     const Stopwatch boxTime;
@@ -197,7 +198,12 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
       k.setArg(11, a2);
       k.setArg(12, cl_float(brightScale));
       k.setArg(13, cl_int(n));
-      k.setArg(14, dst);
+      // A base at the source's resolution (narrow lobes raise it there) is read texel by texel where the lobe is narrower
+      // than a base texel: alpha < 4 rho, rho the texel's angular half-diagonal at a face's centre (the rule
+      // kernels/specular.cl applies to bright texels). A coarser base is read bilinearly: it stands for finer texels
+      // (measured: nearest reads there were 0.36 -> 0.43% relRMSE worse, a sky at cube 64, level 1).
+      k.setArg(14, cl_int(src.base_at_source && p.alpha < 4 * std::atan(std::sqrt(2.0) / nb)));
+      k.setArg(15, dst);
       cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
     }
     CubeMap out = readCube(cl, dst, n);

@@ -53,6 +53,7 @@ struct SpecularSource {
   cl::Buffer pyramid, offsets, bright_dir, bright_energy, bright_du, bright_dv;
   int bright_count = 0;
   std::string level0_method;  // how level 0 was made, in words
+  bool base_at_source = false;  // the base's texels are as fine as the source's (no finer base is taken from it)
 };
 // minBase: the remainder base's face size at least (narrowLobeBaseSize, host/stages/specular_plan.h); 0: remainderBaseSize.
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int cubeSize, double thresholdOverMean,
