@@ -112,7 +112,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
     std::lock_guard lock(cx.cl.deviceMutex());
     const CubeMap* cube = cx.env.inputCube();
     const int count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
-    const int base = narrowLobeBaseSize(s, n0, count, cube ? cube->size : cx.env.image.width / 4);
+    const int base = narrowLobeBaseSize(s, n0, count, sourceFaceSize(cx.env.image, cube));
     out.source = prepareSpecularSource(cx.cl, cx.env.image, n0, brightThresholdOverMean(), maxBrightTexels(), cube,
                                        base);
     out.chain = bakeSpecularChain(cx.cl, out.source, s);

@@ -98,7 +98,7 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
   // 2. Level 0 and the remainder's base cube (remainderBaseSize: n0, or 32 for smaller cubes): one pass of the
   // footprint kernel (two when the sizes differ), or the input cube's box filter.
   const int base = std::max(remainderBaseSize(n0), minBase);
-  src.base_at_source = 2 * base > (cube ? native->size : img.width / 4);  // narrowLobeBaseSize's bound
+  src.base_at_source = 2 * base > sourceFaceSize(img, native);  // narrowLobeBaseSize's bound
   CubeMap remainder;
   if (cube) {
     const Stopwatch boxTime;

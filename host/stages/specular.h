@@ -55,6 +55,10 @@ struct SpecularSource {
   std::string level0_method;  // how level 0 was made, in words
   bool base_at_source = false;  // the base's texels are as fine as the source's (no finer base is taken from it)
 };
+// The source's own resolution as a cube face size: the input cube's face, or the equirect's width / 4.
+inline int sourceFaceSize(const EquirectImage& img, const CubeMap* native) {
+  return native && native->size > 0 ? native->size : img.width / 4;
+}
 // minBase: the remainder base's face size at least (narrowLobeBaseSize, host/stages/specular_plan.h); 0: remainderBaseSize.
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int cubeSize, double thresholdOverMean,
                                      size_t maxBright, const CubeMap* native = nullptr, int minBase = 0);
