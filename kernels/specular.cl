@@ -99,45 +99,157 @@ inline float3 bright_sum(float3 r, global const float4* dir, global const float4
   return acc;
 }
 
+// atan2(y, x) in [-pi, pi] to about 1e-6 rad: a minimax polynomial for atan on [0, 1], pure arithmetic (PoCL's
+// atan2 costs more than the rest of a draw, and a vectorised branch pays for both sides).
+inline float fast_atan2(float y, float x) {
+  const float ax = fabs(x), ay = fabs(y), mx = fmax(ax, ay);
+  const float a = mx > 0.0f ? fmin(ax, ay) / mx : 0.0f, s = a * a;
+  float t = a * (0.99997726f + s * (-0.33262347f + s * (0.19354346f + s * (-0.11643287f + s * (0.05265332f + s * -0.01172120f)))));
+  t = ay > ax ? 0.5f * PI_F - t : t;
+  t = x < 0.0f ? PI_F - t : t;
+  return y < 0.0f ? -t : t;
+}
+
+// The equirect texel that a draw falls in (docs/conventions.md), for FIS reads of the source's own texels, in the
+// source's frame: world directions turned back by the yaw (UNYAW as in kernels/resample.cl).
+//
+// specular_fis's frame at R = (theta, phi) is tx = -e_phi, ty = -e_theta, so to second order a draw l lands at
+//   theta_d = theta - l.y + (l.x^2 / 2) cot theta,   phi_d = phi - (l.x / sin theta) (1 + l.y cot theta).
+// Every draw read here has |l.x|, |l.y| <= reach (the host's bound), and the rest is then within
+// (w / 2 pi) (reach / sin theta)^3 texels (measured against the exact angles). Where that is at most 1/50 of a
+// texel, these few multiply-adds place the draw (no inverse trigonometric function: on PoCL they cost more than the
+// rest of the draw). Nearer the poles the draw's own angles are taken (fast_atan2, within 1e-6 rad). So a draw lands
+// in the texel its direction is in, except within 1/50 of a texel of an edge.
+struct EquirectFrame {
+  float u, v, inv_st, cot;  // R's column and row in texel units, 1 / sin theta, cot theta
+  int near_pole;
+};
+
+inline struct EquirectFrame equirect_frame(float3 r, float yaw_cos, float yaw_sin, int w, int h, float reach) {
+  const float x = yaw_cos * r.x - yaw_sin * r.z, z = yaw_sin * r.x + yaw_cos * r.z, st = sqrt(x * x + z * z);
+  struct EquirectFrame f;
+  f.u = (atan2(z, x) + PI_F) * (w / (2.0f * PI_F));
+  f.v = atan2(st, r.y) * (h / PI_F);
+  f.inv_st = 1.0f / st;
+  f.cot = r.y / st;
+  const float q = reach / st;
+  f.near_pole = (w / (2.0f * PI_F)) * q * q * q > 0.02f;
+  return f;
+}
+
+inline int equirect_texel(float4 l, float3 d, struct EquirectFrame f, const int at_pole, int w, int h, float yaw_cos,
+                          float yaw_sin) {
+  float u, v;
+  if (at_pole) {
+    const float x = yaw_cos * d.x - yaw_sin * d.z, z = yaw_sin * d.x + yaw_cos * d.z;
+    u = (fast_atan2(z, x) + PI_F) * (w / (2.0f * PI_F));
+    v = fast_atan2(sqrt(x * x + z * z), d.y) * (h / PI_F);
+  } else {
+    u = f.u - (w / (2.0f * PI_F)) * l.x * f.inv_st * (1.0f + l.y * f.cot);
+    v = f.v + (h / PI_F) * (0.5f * l.x * l.x * f.cot - l.y);
+  }
+  int i = (int)floor(u);
+  i = i < 0 ? i + w : (i >= w ? i - w : i);
+  return clamp((int)v, 0, h - 1) * w + i;
+}
+
 inline float3 texel_direction(int face, int i, int j, int n) {
   return normalize(cube_direction(face, 2.0f * (i + 0.5f) / n - 1.0f, 2.0f * (j + 0.5f) / n - 1.0f));
 }
 
-kernel void specular_fis(global const float4* pyr, global const int* offsets, int levels, global const float4* samples,
-                         int count, float lod_offset, global const float4* bright_dir,
-                         global const float4* bright_energy, global const float4* bright_du,
-                         global const float4* bright_dv, int bright_count, float a2, float bright_scale, int n,
-                         int nearest_base, global float4* dst) {
-  const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
-  if (i >= n || j >= n) return;
-  const float3 r = texel_direction(face, i, j, n);
-  // A frame around r that turns smoothly with it everywhere except at the poles (r = +-Y, never a texel centre):
-  // tx = normalize(Y x r). A frame with a seam (such as Duff et al.'s, which flips at z = 0) would turn the draw
-  // pattern abruptly there and leave a visible line.
-  const float3 up = fabs(r.y) < 0.99999f ? (float3)(0.0f, 1.0f, 0.0f) : (float3)(1.0f, 0.0f, 0.0f);
-  const float3 tx = normalize(cross(up, r)), ty = cross(r, tx);
+// How a draw at lod 0 reads the environment (specular_fis): the pyramid's base, bilinearly or as texels, or the
+// equirect source's own texels, placed by the series (specular_fis) or, next to a pole, by the draw's angles
+// (specular_fis_pole). Values of the host's enum BaseRead.
+enum BaseRead { READ_BILINEAR, READ_BASE_TEXELS, READ_SOURCE_TEXELS };
+
+struct FisEnvironment {
+  global const float4* pyr;
+  global const int* offsets;
+  int levels;
+  global const float* src_rem;
+  int sw, sh;
+  float yaw_cos, yaw_sin;
+};
+
+// The sum over the draws of L(l) n.l, and of n.l in .w. at_pole is a constant at each call: specular_fis and
+// specular_fis_pole each hold one loop (a per-texel choice between two loops in one kernel cost PoCL 1.3 to 1.4 times
+// the draws, measured).
+inline float4 fis_draws(const struct FisEnvironment e, global const float4* samples, int count, float lod_offset,
+                        float3 r, float3 tx, float3 ty, struct EquirectFrame ef, int base_read, const int at_pole) {
   float3 sum = (float3)(0.0f);
   float wsum = 0.0f;
-  const float top = (float)(levels - 1);
+  const float top = (float)(e.levels - 1);
   for (int s = 0; s < count; ++s) {
     const float4 l = samples[s];
     const float3 d = l.x * tx + l.y * ty + l.z * r;
     float a, b, m;
     const int f = direction_to_face(d, &a, &b, &m);
     const float lod = clamp(l.w + lod_offset - 1.5f * native_log2(m), 0.0f, top);
-    const int l0 = min((int)lod, levels - 2 < 0 ? 0 : levels - 2);
-    const float fl = levels > 1 ? lod - l0 : 0.0f;
-    // A lobe narrower than a base texel (nearest_base) reads the base's texels as the constant patches they are: a
-    // bilinear read would be another function of the map than the one the lobe integrates (the reference's).
-    float3 v = nearest_base && lod == 0.0f ? read_texel(pyr, offsets[0], offsets[levels], f, a, b)
-                                           : read_level(pyr, offsets[l0], offsets[levels + l0], f, a, b);
-    if (fl > 0.0f) v = mix(v, read_level(pyr, offsets[l0 + 1], offsets[levels + l0 + 1], f, a, b), fl);
+    const int l0 = min((int)lod, e.levels - 2 < 0 ? 0 : e.levels - 2);
+    const float fl = e.levels > 1 ? lod - l0 : 0.0f;
+    float3 v;
+    if (base_read >= READ_SOURCE_TEXELS && lod == 0.0f)
+      v = vload3(equirect_texel(l, d, ef, at_pole, e.sw, e.sh, e.yaw_cos, e.yaw_sin), e.src_rem);
+    else if (base_read == READ_BASE_TEXELS && lod == 0.0f) v = read_texel(e.pyr, e.offsets[0], e.offsets[e.levels], f, a, b);
+    else v = read_level(e.pyr, e.offsets[l0], e.offsets[e.levels + l0], f, a, b);
+    if (fl > 0.0f) v = mix(v, read_level(e.pyr, e.offsets[l0 + 1], e.offsets[e.levels + l0 + 1], f, a, b), fl);
     sum += v * l.z;
     wsum += l.z;
   }
-  float3 val = wsum > 0.0f ? sum / wsum : (float3)(0.0f);
+  return (float4)(sum, wsum);
+}
+
+// One output texel of FIS: the draws, then the bright texels. At the pole (specular_fis_pole) it returns early,
+// writing nothing, for a texel that is not near one.
+inline void fis_texel(global const float4* pyr, global const int* offsets, int levels, global const float4* samples,
+                      int count, float lod_offset, global const float4* bright_dir, global const float4* bright_energy,
+                      global const float4* bright_du, global const float4* bright_dv, int bright_count, float a2,
+                      float bright_scale, int n, int base_read, global const float* src_rem, int sw, int sh,
+                      float yaw_cos, float yaw_sin, float reach, global float4* dst, const int at_pole) {
+  const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
+  if (i >= n || j >= n) return;
+  const float3 r = texel_direction(face, i, j, n);
+  struct EquirectFrame ef = {0.0f, 0.0f, 0.0f, 0.0f, 0};
+  if (base_read >= READ_SOURCE_TEXELS) {
+    ef = equirect_frame(r, yaw_cos, yaw_sin, sw, sh, reach);
+    if (at_pole && !ef.near_pole) return;
+  }
+  // A frame around r that turns smoothly with it everywhere except at the poles (r = +-Y, never a texel centre):
+  // tx = normalize(Y x r). A frame with a seam (such as Duff et al.'s, which flips at z = 0) would turn the draw
+  // pattern abruptly there and leave a visible line.
+  const float3 up = fabs(r.y) < 0.99999f ? (float3)(0.0f, 1.0f, 0.0f) : (float3)(1.0f, 0.0f, 0.0f);
+  const float3 tx = normalize(cross(up, r)), ty = cross(r, tx);
+  const struct FisEnvironment e = {pyr, offsets, levels, src_rem, sw, sh, yaw_cos, yaw_sin};
+  const float4 acc = fis_draws(e, samples, count, lod_offset, r, tx, ty, ef, base_read, at_pole);
+  float3 val = acc.w > 0.0f ? acc.xyz / acc.w : (float3)(0.0f);
   if (bright_count > 0) val += bright_scale * bright_sum(r, bright_dir, bright_energy, bright_du, bright_dv, bright_count, a2);
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
+}
+
+// base_read: a BaseRead. A lobe narrower than a base texel reads the source's own texels as the constant patches they
+// are (the function the reference integrates): the equirect remainder itself, or the base where it is the source's
+// cube. A bilinear read, or a cube resampled from an equirect, would be another function of the map, and under such
+// a lobe the difference is the whole error. With READ_SOURCE_TEXELS the host then launches specular_fis_pole over the
+// texels around the poles, and it rewrites those that are near one (EquirectFrame.near_pole): an early return in
+// specular_fis instead measured 1.3 to 1.5 times slower on PoCL.
+kernel void specular_fis(global const float4* pyr, global const int* offsets, int levels, global const float4* samples,
+                         int count, float lod_offset, global const float4* bright_dir,
+                         global const float4* bright_energy, global const float4* bright_du,
+                         global const float4* bright_dv, int bright_count, float a2, float bright_scale, int n,
+                         int base_read, global const float* src_rem, int sw, int sh, float yaw_cos, float yaw_sin,
+                         float reach, global float4* dst) {
+  fis_texel(pyr, offsets, levels, samples, count, lod_offset, bright_dir, bright_energy, bright_du, bright_dv,
+            bright_count, a2, bright_scale, n, base_read, src_rem, sw, sh, yaw_cos, yaw_sin, reach, dst, 0);
+}
+
+kernel void specular_fis_pole(global const float4* pyr, global const int* offsets, int levels,
+                              global const float4* samples, int count, float lod_offset,
+                              global const float4* bright_dir, global const float4* bright_energy,
+                              global const float4* bright_du, global const float4* bright_dv, int bright_count,
+                              float a2, float bright_scale, int n, int base_read, global const float* src_rem, int sw,
+                              int sh, float yaw_cos, float yaw_sin, float reach, global float4* dst) {
+  fis_texel(pyr, offsets, levels, samples, count, lod_offset, bright_dir, bright_energy, bright_du, bright_dv,
+            bright_count, a2, bright_scale, n, base_read, src_rem, sw, sh, yaw_cos, yaw_sin, reach, dst, 1);
 }
 
 kernel void specular_quadrature(global const float4* pyr, int offset, int np, global const float4* texels,

@@ -104,6 +104,38 @@ TEST(Specular, ForcedMethodsAgainstReferenceOnTheSunMap) {
   }
 }
 
+// A lobe narrower than a texel of an equirect source at the cube's resolution (an engine mapping's first levels): FIS
+// reads the equirect's own texels, the function the reference integrates. The cube resampled from it is another
+// piecewise-constant function, and under such a lobe that difference is the whole error. Turned by a yaw, and on a
+// subset that holds the poles (the +-Y face centres), where the kernel places draws by their own angles.
+TEST(Specular, ANarrowLobeReadsTheEquirectsOwnTexels) {
+  EquirectImage img = loadMap(dataMap("blender_world_forest_512.exr")).image;  // 512 x 256: source face 128
+  img.yaw_deg = 37;
+  SpecularSource src = prepareSpecularSource(runtime(), img, 128, brightThresholdOverMean(), maxBrightTexels());
+  ASSERT_TRUE(src.base_at_source);
+  ASSERT_EQ(src.source_width, 512);
+  const reference::SourceTexels ref = reference::sourceTexels(img);
+  for (const double alpha : {0.001, 0.004}) {  // below 2 pi / 512 = 0.0123, the bound where source reads start
+    LevelPlan p;
+    p.face_size = 128;
+    p.alpha = alpha;
+    p.method = LevelMethod::Fis;
+    p.samples = 512;
+    const auto ids = reference::texelSubset(128, 150);
+    const auto truth = reference::prefilteredTexels(ref, 128, alpha, ids);
+    const reference::TexelErrors own = reference::compareTexels(bakeSpecularLevel(runtime(), src, p), ids, truth);
+    const int width = src.source_width;
+    src.source_width = 0;  // the base's texels instead, as before
+    const reference::TexelErrors base = reference::compareTexels(bakeSpecularLevel(runtime(), src, p), ids, truth);
+    src.source_width = width;
+    std::printf("[ measured ] forest 512 turned 37 deg, cube 128, alpha %.3f: relRMSE %.3f%% (worst %.2f%%) reading the "
+                "equirect, %.3f%% (worst %.2f%%) reading the base\n",
+                alpha, 100 * own.rel_rmse, 100 * own.max_rel_error, 100 * base.rel_rmse, 100 * base.max_rel_error);
+    EXPECT_LE(own.rel_rmse, 0.01) << alpha;
+    EXPECT_LT(own.rel_rmse, 0.5 * base.rel_rmse) << alpha;
+  }
+}
+
 // The full-resolution sun map at the default cube size: a subset of texels per level (edges and corners included),
 // since the reference costs every source texel for every texel compared.
 TEST(Specular, FullResolutionSunMapSubset) {

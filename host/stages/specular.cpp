@@ -61,6 +61,31 @@ std::vector<cl_float4> fisTable(int count, double alpha) {
   return t;
 }
 
+// How far from R a draw that FIS reads at lod 0 can land: the largest |l.x|, |l.y| over the draws whose lod is 0 at
+// a face's centre (it is larger elsewhere), the bound kernels/specular.cl equirect_texel's series rest on.
+float sourceReadReach(const std::vector<cl_float4>& table, double lodOffset) {
+  float reach = 0;
+  for (const cl_float4& l : table)
+    if (l.s[3] + lodOffset <= 0) reach = std::max({reach, std::fabs(l.s[0]), std::fabs(l.s[1])});
+  return reach;
+}
+
+// The texels that specular_fis_pole may have to rewrite: those whose sin theta is below reach ((w / 2 pi) / 0.02)^(1/3)
+// (kernels/specular.cl equirect_frame), a square around the centres of faces +Y and -Y (a^2 + b^2 < s^2 / (1 - s^2)
+// there), two texels wider than the bound; every texel where the bound reaches the side faces (sin theta >= sqrt(2/3)
+// on them). The kernel decides each texel itself, so the range need only hold them all.
+struct PoleRange {
+  int first, count, face, faces;
+};
+PoleRange poleRange(int n, int width, double reach) {
+  const double s = reach * std::cbrt(width / (2 * kPi) / 0.02);
+  if (s >= 0.8) return {0, n, 0, 6};
+  const double rho = s / std::sqrt(1 - s * s);
+  const int first = std::max(int(std::floor((1 - rho) * n / 2 - 0.5)) - 2, 0);
+  const int last = std::min(int(std::ceil((1 + rho) * n / 2 - 0.5)) + 2, n - 1);
+  return {first, last - first + 1, 2, 2};
+}
+
 // Unit centre direction and exact solid angle of every texel of a face-size n cube, face-major.
 std::vector<cl_float4> texelTable(int n) {
   std::vector<cl_float4> t;
@@ -72,6 +97,21 @@ std::vector<cl_float4> texelTable(int n) {
         t.push_back({{float(d.x), float(d.y), float(d.z), float(cubeTexelSolidAngle(i, j, n))}});
       }
   return t;
+}
+
+// kernels/specular.cl's enum BaseRead: how FIS reads the environment at lod 0.
+enum class BaseRead : cl_int { Bilinear = 0, BaseTexels = 1, SourceTexels = 2 };
+
+// The equirect remainder on the device, for FIS reads of its own texels (SpecularSource::source_rem).
+void uploadEquirectRemainder(ClRuntime& cl, const EquirectImage& img, const std::vector<float>& keep,
+                             SpecularSource& src) {
+  std::vector<float> rem(img.rgb.size());
+  for (size_t t = 0; t < img.texels(); ++t)
+    for (int c = 0; c < 3; ++c) rem[3 * t + c] = img.rgb[3 * t + c] * keep[t];
+  src.source_rem = upload(cl, rem);
+  src.source_width = img.width;
+  src.source_height = img.height;
+  src.source_yaw_deg = img.yaw_deg;
 }
 
 // The remainder's base face size for a cube input: the base (a power of two), or, where the input's texels nest
@@ -145,67 +185,114 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
     src.bright_du = upload(cl, bdu);
     src.bright_dv = upload(cl, bdv);
     src.offsets = levelTable(cl, pyr.offsets, pyr.sizes);
+    if (!cube && src.base_at_source) {
+      uploadEquirectRemainder(cl, img, split.keep, src);
+    } else {
+      src.source_rem = upload(cl, std::vector<float>{});
+    }
     return 0;
   });
   return src;
 }
 
-CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelPlan& p, double* kernelMs) {
+namespace {
+
+// The quadrature over one pyramid level (kernels/specular.cl specular_quadrature), into dst.
+void enqueueQuadrature(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, const LevelPlan& p, cl::Buffer& dst) {
   const int n = p.face_size, levels = int(src.pyramid_sizes.size());
   const float a2 = float(p.alpha * p.alpha);
+  const int lv = int(std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), p.quadrature_face_size) -
+                     src.pyramid_sizes.begin());
+  if (lv >= levels) throw std::runtime_error("quadrature face size is not a pyramid level (internal error)");
+  cl::Buffer texels = upload(cl, texelTable(p.quadrature_face_size));
+  cl::Kernel k(prog, "specular_quadrature");
+  k.setArg(0, src.pyramid);
+  k.setArg(1, cl_int(src.pyramid_offsets[lv]));
+  k.setArg(2, cl_int(p.quadrature_face_size));
+  k.setArg(3, texels);
+  k.setArg(4, src.bright_dir);
+  k.setArg(5, src.bright_energy);
+  k.setArg(6, src.bright_du);
+  k.setArg(7, src.bright_dv);
+  k.setArg(8, cl_int(src.bright_count));
+  k.setArg(9, a2);
+  k.setArg(10, cl_int(n));
+  k.setArg(11, dst);
+  cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
+}
+
+// How FIS reads the environment at lod 0 for a lobe of this alpha on a pyramid of base face size nb.
+BaseRead fisBaseRead(const SpecularSource& src, double alpha, double nb) {
+  // A base at the source's resolution (narrow lobes raise it there) means the lobe's core is read texel by texel
+  // where the lobe is narrower than a base texel: alpha < 4 rho, rho the texel's angular half-diagonal at a face's
+  // centre (the rule kernels/specular.cl applies to bright texels). The texels read are the source's own: the
+  // equirect's where it came as one (a cube resampled from it is another piecewise-constant function), else the
+  // base, which is then the input cube's. A coarser base is read bilinearly: it stands for finer texels
+  // (measured: nearest reads there were 0.36 -> 0.43% relRMSE worse, a sky at cube 64, level 1).
+  const bool narrow = src.base_at_source && alpha < 4 * std::atan(std::sqrt(2.0) / nb);
+  // The equirect's own texels pay where the lobe is narrower than one of them (2 pi / w at the equator): measured
+  // on forest and pedestrian_overpass, relRMSE 3.7 -> 0.91% and 2.3 -> 0.56% at alpha 0.0031, but 0.82 -> 0.94%
+  // and 0.62 -> 0.82% at 0.0098, where the variance of the finer texels outweighs what the base misplaces.
+  const bool equirect = narrow && src.source_width > 0 && alpha < 2 * kPi / src.source_width;
+  return equirect ? BaseRead::SourceTexels : narrow ? BaseRead::BaseTexels : BaseRead::Bilinear;
+}
+
+// FIS (kernels/specular.cl specular_fis, and specular_fis_pole for an equirect read), into dst.
+void enqueueFis(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, const LevelPlan& p, cl::Buffer& dst) {
+  const int n = p.face_size, levels = int(src.pyramid_sizes.size());
+  const float a2 = float(p.alpha * p.alpha);
+  const std::vector<cl_float4> table = fisTable(p.samples, p.alpha);
+  cl::Buffer samples = upload(cl, table);
+  // lod = 0.5 log2(omega_s) - 0.5 log2((2 / Nb)^2 m^3) + bias, Nb the pyramid's base face size.
+  const double nb = src.pyramid_sizes.front();
+  const double lodOffset = p.lod_bias - 0.5 * std::log2(4.0 / (nb * nb));
+  const double brightScale = (p.alpha * p.alpha / kPi) / ggxLobeIntegral(p.alpha);
+  const BaseRead read = fisBaseRead(src, p.alpha, nb);
+  const double yaw = src.source_yaw_deg * kPi / 180.0;
+  const float reach = sourceReadReach(table, lodOffset);
+  // specular_fis computes every texel; for an equirect read, specular_fis_pole then rewrites those near the poles.
+  for (const char* name : {"specular_fis", "specular_fis_pole"}) {
+    const bool pole = name == std::string("specular_fis_pole");
+    if (pole && read != BaseRead::SourceTexels) continue;
+    cl::Kernel k(prog, name);
+    k.setArg(0, src.pyramid);
+    k.setArg(1, src.offsets);
+    k.setArg(2, cl_int(levels));
+    k.setArg(3, samples);
+    k.setArg(4, cl_int(table.size()));
+    k.setArg(5, cl_float(lodOffset));
+    k.setArg(6, src.bright_dir);
+    k.setArg(7, src.bright_energy);
+    k.setArg(8, src.bright_du);
+    k.setArg(9, src.bright_dv);
+    k.setArg(10, cl_int(src.bright_count));
+    k.setArg(11, a2);
+    k.setArg(12, cl_float(brightScale));
+    k.setArg(13, cl_int(n));
+    k.setArg(14, cl_int(read));
+    k.setArg(15, src.source_rem);
+    k.setArg(16, cl_int(src.source_width));
+    k.setArg(17, cl_int(src.source_height));
+    k.setArg(18, cl_float(std::cos(yaw)));
+    k.setArg(19, cl_float(std::sin(yaw)));
+    k.setArg(20, cl_float(reach));
+    k.setArg(21, dst);
+    const PoleRange range = pole ? poleRange(n, src.source_width, reach) : PoleRange{0, n, 0, 6};
+    cl.queue().enqueueNDRangeKernel(k, cl::NDRange(range.first, range.first, range.face),
+                                    cl::NDRange(range.count, range.count, range.faces));
+  }
+}
+
+}  // namespace
+
+CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelPlan& p, double* kernelMs) {
+  const int n = p.face_size;
   return clCall([&] {
     cl::Program& prog = cl.program("specular.cl");
     cl::Buffer dst = cl.buffer(CL_MEM_WRITE_ONLY, size_t(6) * n * n * sizeof(cl_float4));
     const Stopwatch kernelTime;
-    if (p.method == LevelMethod::Quadrature) {
-      const int lv = int(std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), p.quadrature_face_size) -
-                         src.pyramid_sizes.begin());
-      if (lv >= levels) throw std::runtime_error("quadrature face size is not a pyramid level (internal error)");
-      cl::Buffer texels = upload(cl, texelTable(p.quadrature_face_size));
-      cl::Kernel k(prog, "specular_quadrature");
-      k.setArg(0, src.pyramid);
-      k.setArg(1, cl_int(src.pyramid_offsets[lv]));
-      k.setArg(2, cl_int(p.quadrature_face_size));
-      k.setArg(3, texels);
-      k.setArg(4, src.bright_dir);
-      k.setArg(5, src.bright_energy);
-      k.setArg(6, src.bright_du);
-      k.setArg(7, src.bright_dv);
-      k.setArg(8, cl_int(src.bright_count));
-      k.setArg(9, a2);
-      k.setArg(10, cl_int(n));
-      k.setArg(11, dst);
-      cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
-    } else {
-      const std::vector<cl_float4> table = fisTable(p.samples, p.alpha);
-      cl::Buffer samples = upload(cl, table);
-      // lod = 0.5 log2(omega_s) - 0.5 log2((2 / Nb)^2 m^3) + bias, Nb the pyramid's base face size.
-      const double nb = src.pyramid_sizes.front();
-      const double lodOffset = p.lod_bias - 0.5 * std::log2(4.0 / (nb * nb));
-      const double brightScale = (p.alpha * p.alpha / kPi) / ggxLobeIntegral(p.alpha);
-      cl::Kernel k(prog, "specular_fis");
-      k.setArg(0, src.pyramid);
-      k.setArg(1, src.offsets);
-      k.setArg(2, cl_int(levels));
-      k.setArg(3, samples);
-      k.setArg(4, cl_int(table.size()));
-      k.setArg(5, cl_float(lodOffset));
-      k.setArg(6, src.bright_dir);
-      k.setArg(7, src.bright_energy);
-      k.setArg(8, src.bright_du);
-      k.setArg(9, src.bright_dv);
-      k.setArg(10, cl_int(src.bright_count));
-      k.setArg(11, a2);
-      k.setArg(12, cl_float(brightScale));
-      k.setArg(13, cl_int(n));
-      // A base at the source's resolution (narrow lobes raise it there) is read texel by texel where the lobe is narrower
-      // than a base texel: alpha < 4 rho, rho the texel's angular half-diagonal at a face's centre (the rule
-      // kernels/specular.cl applies to bright texels). A coarser base is read bilinearly: it stands for finer texels
-      // (measured: nearest reads there were 0.36 -> 0.43% relRMSE worse, a sky at cube 64, level 1).
-      k.setArg(14, cl_int(src.base_at_source && p.alpha < 4 * std::atan(std::sqrt(2.0) / nb)));
-      k.setArg(15, dst);
-      cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
-    }
+    if (p.method == LevelMethod::Quadrature) enqueueQuadrature(cl, prog, src, p, dst);
+    else enqueueFis(cl, prog, src, p, dst);
     CubeMap out = readCube(cl, dst, n);
     if (kernelMs) *kernelMs = kernelTime.ms();
     return out;
@@ -224,6 +311,7 @@ SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSiz
   tail.bright_energy = src.bright_energy;
   tail.bright_du = src.bright_du;
   tail.bright_dv = src.bright_dv;
+  tail.source_rem = src.source_rem;  // unread: a tail's base is coarser than the source (base_at_source false)
   tail.pyramid_sizes.assign(at, src.pyramid_sizes.end());
   for (size_t k = first; k < src.pyramid_offsets.size(); ++k) tail.pyramid_offsets.push_back(src.pyramid_offsets[k] - base);
   clCall([&] {

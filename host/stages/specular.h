@@ -54,6 +54,12 @@ struct SpecularSource {
   int bright_count = 0;
   std::string level0_method;  // how level 0 was made, in words
   bool base_at_source = false;  // the base's texels are as fine as the source's (no finer base is taken from it)
+  // An equirect source whose base is at its resolution, on the device as its own texels: the remainder (radiance
+  // times keep, rgb per texel) and the yaw. FIS reads it where a lobe is narrower than a texel (kernels/specular.cl
+  // equirect_texel). Else a 1-texel placeholder and source_width 0.
+  cl::Buffer source_rem;
+  int source_width = 0, source_height = 0;
+  double source_yaw_deg = 0;
 };
 // The source's own resolution as a cube face size: the input cube's face, or the equirect's width / 4.
 inline int sourceFaceSize(const EquirectImage& img, const CubeMap* native) {
