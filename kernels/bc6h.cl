@@ -26,6 +26,9 @@
 // unquantised fits leave the least weighted residual (the best 4 in a block that spans more than a factor 16, else
 // 2; all 32 measured no better); the best of them refined too, and the block keeps the lower score. Last,
 // bc6h_balance moves single indices by one step while the block's mean is off by more than 2%.
+// For speed, without changing a bit: a score stops summing once it reaches the one it must beat (its terms are not
+// negative, so it could only lose), and the descent decodes and picks again only what a move changes (one channel
+// of one region's palette, that region's texels), keeping the other texels' picks and summing in the same order.
 // Values outside [0, 65504] are clamped (negatives to 0); each clamped channel value is counted.
 
 // The score's weights (E above): luminance, RGB, the RGB term's floor (in a sun's block: one spanning BC6H_SUN) and
@@ -166,20 +169,24 @@ typedef struct {
   float err;
 } Bc6hCandidate;
 
-// The palette of candidate c in mode m as a decoder decodes it, and each region's line (first endpoint, direction) in
-// the unquantised domain.
+// Region r's channel ch of candidate c's palette in mode m as a decoder decodes it, and of the region's line (first
+// endpoint, direction) in the unquantised domain.
+void bc6h_palette_channel(int m, const Bc6hCandidate* c, int r, int ch, float pal[2][16][3], float lineA[2][3],
+                          float lineD[2][3]) {
+  const int eb = kBc6hModes[m][3], steps = kBc6hModes[m][1] == 2 ? 8 : 16;
+  const int ua = bc6h_unquantize(c->full[2 * r][ch], eb), ub = bc6h_unquantize(c->full[2 * r + 1][ch], eb);
+  lineA[r][ch] = (float)ua;
+  lineD[r][ch] = (float)(ub - ua);
+  for (int i = 0; i < steps; ++i) {
+    const int w = steps == 16 ? kBc6hW4[i] : kBc6hW3[i];
+    pal[r][i][ch] = bc6h_half_to_float((((64 - w) * ua + w * ub + 32) >> 6) * 31 >> 6);
+  }
+}
+
+// The palette of candidate c in mode m as a decoder decodes it, and each region's line.
 void bc6h_palette(int m, const Bc6hCandidate* c, float pal[2][16][3], float lineA[2][3], float lineD[2][3]) {
-  const int regions = kBc6hModes[m][1], eb = kBc6hModes[m][3], steps = regions == 2 ? 8 : 16;
-  for (int r = 0; r < regions; ++r)
-    for (int ch = 0; ch < 3; ++ch) {
-      const int ua = bc6h_unquantize(c->full[2 * r][ch], eb), ub = bc6h_unquantize(c->full[2 * r + 1][ch], eb);
-      lineA[r][ch] = (float)ua;
-      lineD[r][ch] = (float)(ub - ua);
-      for (int i = 0; i < steps; ++i) {
-        const int w = steps == 16 ? kBc6hW4[i] : kBc6hW3[i];
-        pal[r][i][ch] = bc6h_half_to_float((((64 - w) * ua + w * ub + 32) >> 6) * 31 >> 6);
-      }
-    }
+  for (int r = 0; r < kBc6hModes[m][1]; ++r)
+    for (int ch = 0; ch < 3; ++ch) bc6h_palette_channel(m, c, r, ch, pal, lineA, lineD);
 }
 
 // A texel's error E against palette entry p.
@@ -220,57 +227,98 @@ void bc6h_balance(const Bc6hTexels* px, int m, uint partition, int anchor, Bc6hC
   }
 }
 
-// Mode m with endpoints c->full: the stored fields, the palette decoded as a decoder does, each texel's index;
-// c->err is the block's score (the sum of E and the block mean's term), or 3.4e38 when a delta does not fit the mode.
-void bc6h_score(const Bc6hTexels* px, int m, uint partition, int anchor, Bc6hCandidate* c) {
-  const int regions = kBc6hModes[m][1], transformed = kBc6hModes[m][2], eb = kBc6hModes[m][3];
-  const int ends = 2 * regions, steps = regions == 2 ? 8 : 16;
-  c->err = 3.4e38f;
+// Whether every delta of the endpoints `full` fits mode m's delta bits (always in a mode without the transform).
+int bc6h_deltas_fit(int m, int full[4][3]) {
+  if (!kBc6hModes[m][2]) return 1;
+  for (int ch = 0; ch < 3; ++ch) {
+    const int db = kBc6hModes[m][4 + ch];
+    for (int k = 1; k < 2 * kBc6hModes[m][1]; ++k) {
+      const int delta = full[k][ch] - full[0][ch];
+      if (delta < -(1 << (db - 1)) || delta > (1 << (db - 1)) - 1) return 0;
+    }
+  }
+  return 1;
+}
+
+// Mode m's stored fields c->q of the endpoints c->full (whose deltas fit).
+void bc6h_store(int m, Bc6hCandidate* c) {
+  const int transformed = kBc6hModes[m][2];
   for (int ch = 0; ch < 3; ++ch) {
     const int db = kBc6hModes[m][4 + ch];
     c->q[ch] = c->full[0][ch];
-    for (int k = 1; k < ends; ++k) {
+    for (int k = 1; k < 2 * kBc6hModes[m][1]; ++k) {
       const int delta = c->full[k][ch] - c->full[0][ch];
-      if (transformed && (delta < -(1 << (db - 1)) || delta > (1 << (db - 1)) - 1)) return;
       c->q[k * 3 + ch] = transformed ? delta & ((1 << db) - 1) : c->full[k][ch];
     }
   }
-  float pal[2][16][3], lineA[2][3], lineD[2][3];
-  bc6h_palette(m, c, pal, lineA, lineD);
+}
+
+// Texel i's index among the `top` entries of its region's palette p (line a + s d): the one nearest the texel's
+// least-squares place along the line (E linearised in the unquantised domain) or its neighbours by the exact E, one
+// either side, two in a block that spans a lot (px->far). Returns its E; its index and dY in idx, dy.
+float bc6h_pick(const Bc6hTexels* px, int i, int steps, int top, float p[16][3], const float a[3],
+                const float d[3], int* idx, float* dy) {
+  float ge = 0.0f, gd = 0.0f, ved = 0.0f, vdd = 0.0f;
+  for (int ch = 0; ch < 3; ++ch) {
+    const float e = px->t[i][ch] - a[ch], dc = d[ch], g = kBc6hLuma[ch] * px->v[i][ch];
+    const float v2 = px->v[i][ch] * px->v[i][ch];
+    ge += g * e; gd += g * dc; ved += v2 * e * dc; vdd += v2 * dc * dc;
+  }
+  const float den = BC6H_LUMA * gd * gd + px->wc[i] * vdd;
+  const float s = den > 0.0f ? (BC6H_LUMA * ge * gd + px->wc[i] * ved) / den * (float)(steps - 1) : 0.0f;
+  const int k0 = clamp((int)(s + 0.5f), 0, top - 1);
+  const int kLo = max(k0 - (px->far ? 2 : 1), 0), kHi = min(k0 + (px->far ? 2 : 1), top - 1);
+  float best = 3.4e38f, bestDy = 0.0f;
+  int bi = 0;
+  for (int k = kLo; k <= kHi; ++k) {
+    float dk;
+    const float ek = bc6h_texel_error(px, i, p[k], &dk);
+    if (ek < best) { best = ek; bi = k; bestDy = dk; }
+  }
+  *idx = bi;
+  *dy = bestDy;
+  return best;
+}
+
+// The block's score (the sum of E and the block mean's term) with palette pal: the texels of region `redo` (every
+// texel when redo < 0) pick their index afresh into idx, e (their E) and dy, the others keep what is there. Summed
+// in texel order; 3.4e38 as soon as the sum of E reaches `bound`, which the score then cannot be below (the terms
+// are not negative, so the rounded sums only grow).
+float bc6h_sum(const Bc6hTexels* px, int m, uint partition, int anchor, float pal[2][16][3], float lineA[2][3],
+               float lineD[2][3], int redo, float bound, int idx[16], float e[16], float dy[16]) {
+  const int regions = kBc6hModes[m][1], steps = regions == 2 ? 8 : 16;
   float err = 0.0f, sumDy = 0.0f;
   for (int i = 0; i < 16; ++i) {
     const int r = (partition >> i) & 1u;
-    const int top = (i == 0 || (regions == 2 && i == anchor)) ? steps / 2 : steps;
-    float best = 3.4e38f, bestDy = 0.0f;
-    int bi = 0;
-    // The texel's least-squares place along the line (E linearised in the unquantised domain), and its neighbours by
-    // the exact E: one either side, two in a block that spans a lot (px->far).
-    float ge = 0.0f, gd = 0.0f, ved = 0.0f, vdd = 0.0f;
-    for (int ch = 0; ch < 3; ++ch) {
-      const float e = px->t[i][ch] - lineA[r][ch], d = lineD[r][ch], g = kBc6hLuma[ch] * px->v[i][ch];
-      const float v2 = px->v[i][ch] * px->v[i][ch];
-      ge += g * e; gd += g * d; ved += v2 * e * d; vdd += v2 * d * d;
+    if (redo < 0 || r == redo) {
+      const int top = (i == 0 || (regions == 2 && i == anchor)) ? steps / 2 : steps;
+      e[i] = bc6h_pick(px, i, steps, top, pal[r], lineA[r], lineD[r], &idx[i], &dy[i]);
     }
-    const float den = BC6H_LUMA * gd * gd + px->wc[i] * vdd;
-    const float p = den > 0.0f ? (BC6H_LUMA * ge * gd + px->wc[i] * ved) / den * (float)(steps - 1) : 0.0f;
-    const int k0 = clamp((int)(p + 0.5f), 0, top - 1);
-    const int kLo = max(k0 - (px->far ? 2 : 1), 0), kHi = min(k0 + (px->far ? 2 : 1), top - 1);
-    for (int k = kLo; k <= kHi; ++k) {
-      float dy;
-      const float d = bc6h_texel_error(px, i, pal[r][k], &dy);
-      if (d < best) { best = d; bi = k; bestDy = dy; }
-    }
-    c->idx[i] = bi;
-    err += best;
-    sumDy += bestDy;
+    err += e[i];
+    sumDy += dy[i];
+    if (err >= bound) return 3.4e38f;
   }
   // The block mean's error beyond BC6H_MEAN (bc6h_balance), weighed as BC6H_MEANW texels that far off each.
   const float over = fmax(fabs(sumDy) - BC6H_MEAN * px->ysum, 0.0f);
-  c->err = err + BC6H_MEANW * over * over;
+  return err + BC6H_MEANW * over * over;
 }
 
-// Quantises the endpoints e (in the unquantised domain) for mode m, the deltas clamped to their range, and scores.
-void bc6h_try_mode(const Bc6hTexels* px, int m, uint partition, int anchor, const float e[4][3], Bc6hCandidate* c) {
+// Mode m with endpoints c->full: the stored fields, the palette decoded as a decoder does, each texel's index;
+// c->err is the block's score, or 3.4e38 when a delta does not fit the mode or the score is not below `bound` (c->idx
+// then incomplete).
+void bc6h_score(const Bc6hTexels* px, int m, uint partition, int anchor, float bound, Bc6hCandidate* c) {
+  c->err = 3.4e38f;
+  if (!bc6h_deltas_fit(m, c->full)) return;
+  bc6h_store(m, c);
+  float pal[2][16][3], lineA[2][3], lineD[2][3], e[16], dy[16];
+  bc6h_palette(m, c, pal, lineA, lineD);
+  c->err = bc6h_sum(px, m, partition, anchor, pal, lineA, lineD, -1, bound, c->idx, e, dy);
+}
+
+// Quantises the endpoints e (in the unquantised domain) for mode m, the deltas clamped to their range, and scores
+// (against `bound`: bc6h_score).
+void bc6h_try_mode(const Bc6hTexels* px, int m, uint partition, int anchor, const float e[4][3], float bound,
+                   Bc6hCandidate* c) {
   const int regions = kBc6hModes[m][1], transformed = kBc6hModes[m][2], eb = kBc6hModes[m][3];
   for (int ch = 0; ch < 3; ++ch) {
     const int db = kBc6hModes[m][4 + ch], w = bc6h_quantize(e[0][ch], eb);
@@ -280,30 +328,54 @@ void bc6h_try_mode(const Bc6hTexels* px, int m, uint partition, int anchor, cons
       c->full[k][ch] = transformed ? w + clamp(q - w, max(-(1 << (db - 1)), -w), min((1 << (db - 1)) - 1, (1 << eb) - 1 - w)) : q;
     }
   }
-  bc6h_score(px, m, partition, anchor, c);
+  bc6h_score(px, m, partition, anchor, bound, c);
 }
 
 // Coordinate descent on the quantised endpoints of c against the exact error: each endpoint channel moved by
 // +-2, then +-1, where that lowers it; in a block spanning more than a factor 16 by +-2^(bits - 3) halving down to
-// 1, two sweeps each, far enough to trade a dim endpoint for the bright texels.
+// 1, two sweeps each, far enough to trade a dim endpoint for the bright texels. A move of endpoint k's channel ch
+// changes only that channel of region k / 2's palette, so only it is decoded again and only that region's texels
+// pick again (bc6h_sum; the others keep their index and E); a move is undone in place when it does not lower the
+// score, and c->q is stored once at the end.
 void bc6h_refine(const Bc6hTexels* px, int m, uint partition, int anchor, int far, Bc6hCandidate* c) {
-  const int ends = 2 * kBc6hModes[m][1], top = (1 << kBc6hModes[m][3]) - 1;
-  Bc6hCandidate t;
+  const int ends = 2 * kBc6hModes[m][1], top = (1 << kBc6hModes[m][3]) - 1, steps = ends == 4 ? 8 : 16;
+  float pal[2][16][3], lineA[2][3], lineD[2][3], e[16], dy[16];
+  bc6h_palette(m, c, pal, lineA, lineD);
+  bc6h_sum(px, m, partition, anchor, pal, lineA, lineD, -1, 3.4e38f, c->idx, e, dy);
+  int tIdx[16];  // the trial's picks, equal to c's outside a trial
+  float tE[16], tDy[16];
+  for (int i = 0; i < 16; ++i) tIdx[i] = c->idx[i], tE[i] = e[i], tDy[i] = dy[i];
   for (int step = far ? 1 << (kBc6hModes[m][3] - 3) : 2; step >= 1; step >>= 1)
     for (int pass = 0; pass < (far ? 2 : 1); ++pass) {
       bool moved = false;
       for (int k = 0; k < ends; ++k)
         for (int ch = 0; ch < 3; ++ch)
           for (int s = -step; s <= step; s += 2 * step) {
-            const int v = c->full[k][ch] + s;
+            const int v = c->full[k][ch] + s, r = k / 2;
             if (v < 0 || v > top) continue;
-            t = *c;
-            t.full[k][ch] = v;
-            bc6h_score(px, m, partition, anchor, &t);
-            if (t.err < c->err) { *c = t; moved = true; }
+            c->full[k][ch] = v;
+            if (!bc6h_deltas_fit(m, c->full)) { c->full[k][ch] = v - s; continue; }
+            float keep[16];
+            const float keepA = lineA[r][ch], keepD = lineD[r][ch];
+            for (int j = 0; j < steps; ++j) keep[j] = pal[r][j][ch];
+            bc6h_palette_channel(m, c, r, ch, pal, lineA, lineD);
+            const float err = bc6h_sum(px, m, partition, anchor, pal, lineA, lineD, r, c->err, tIdx, tE, tDy);
+            const bool better = err < c->err;
+            if (better) c->err = err, moved = true;
+            else {
+              c->full[k][ch] = v - s;
+              lineA[r][ch] = keepA, lineD[r][ch] = keepD;
+              for (int j = 0; j < steps; ++j) pal[r][j][ch] = keep[j];
+            }
+            for (int i = 0; i < 16; ++i)  // keep the trial's picks, or undo them
+              if (((partition >> i) & 1u) == r) {
+                if (better) c->idx[i] = tIdx[i], e[i] = tE[i], dy[i] = tDy[i];
+                else tIdx[i] = c->idx[i], tE[i] = e[i], tDy[i] = dy[i];
+              }
           }
       if (!moved) break;
     }
+  bc6h_store(m, c);
 }
 
 inline void bc6h_put(uint out[4], int* pos, uint value, int bits) {
@@ -378,7 +450,7 @@ kernel void bc6h_encode(global const float* rgb, global const int4* images, glob
   float e[4][3];
   bc6h_fit(&px, 0xFFFFu, 0, 16, 2, e[0], e[1]);
   for (int m = 10; m < 14; ++m) {
-    bc6h_try_mode(&px, m, 0u, 0, e, &cand);
+    bc6h_try_mode(&px, m, 0u, 0, e, best.err, &cand);
     if (cand.err < best.err) { best = cand; bestMode = m; }
   }
   if (best.err > BC6H_GOOD * energy) bc6h_refine(&px, bestMode, 0u, 0, far, &best);
@@ -392,7 +464,8 @@ kernel void bc6h_encode(global const float* rgb, global const int4* images, glob
     for (int s = 0; s < 32; ++s) {
       const uint p = partitions[s];
       float a[3], b[3];
-      float res = bc6h_fit(&px, ~p & 0xFFFFu, 0, 8, 0, a, b) + bc6h_fit(&px, p, anchors[s], 8, 0, a, b);
+      float res = bc6h_fit(&px, ~p & 0xFFFFu, 0, 8, 0, a, b);
+      if (res < rank[tries - 1]) res += bc6h_fit(&px, p, anchors[s], 8, 0, a, b);  // else it ranks out either way
       int at = s;
       for (int k = 0; k < tries; ++k)  // insert into the ranking, best first
         if (res < rank[k]) {
@@ -409,7 +482,7 @@ kernel void bc6h_encode(global const float* rgb, global const int4* images, glob
       bc6h_fit(&px, ~p & 0xFFFFu, 0, 8, 2, e[0], e[1]);
       bc6h_fit(&px, p, anchors[s], 8, 2, e[2], e[3]);
       for (int m = 0; m < 10; ++m) {
-        bc6h_try_mode(&px, m, p, anchors[s], e, &cand);
+        bc6h_try_mode(&px, m, p, anchors[s], e, two.err, &cand);
         if (cand.err < two.err) { two = cand; twoMode = m; twoShape = s; }
       }
     }
