@@ -336,7 +336,7 @@ void bc6h_try_mode(const Bc6hTexels* px, int m, uint partition, int anchor, cons
 // 1, two sweeps each, far enough to trade a dim endpoint for the bright texels. A move of endpoint k's channel ch
 // changes only that channel of region k / 2's palette, so only it is decoded again and only that region's texels
 // pick again (bc6h_sum; the others keep their index and E); a move is undone in place when it does not lower the
-// score, and c->q is stored once at the end.
+// score, and c->q is stored once at the end. A step ends once a whole sweep of moves in a row has left c as it was.
 void bc6h_refine(const Bc6hTexels* px, int m, uint partition, int anchor, int far, Bc6hCandidate* c) {
   const int ends = 2 * kBc6hModes[m][1], top = (1 << kBc6hModes[m][3]) - 1, steps = ends == 4 ? 8 : 16;
   float pal[2][16][3], lineA[2][3], lineD[2][3], e[16], dy[16];
@@ -345,12 +345,15 @@ void bc6h_refine(const Bc6hTexels* px, int m, uint partition, int anchor, int fa
   int tIdx[16];  // the trial's picks, equal to c's outside a trial
   float tE[16], tDy[16];
   for (int i = 0; i < 16; ++i) tIdx[i] = c->idx[i], tE[i] = e[i], tDy[i] = dy[i];
-  for (int step = far ? 1 << (kBc6hModes[m][3] - 3) : 2; step >= 1; step >>= 1)
+  for (int step = far ? 1 << (kBc6hModes[m][3] - 3) : 2; step >= 1; step >>= 1) {
+    // Moves tried in a row that left c as it was: once they are a whole sweep's (6 per endpoint), every further one
+    // of this step is one of them again.
+    int unchanged = 0;
     for (int pass = 0; pass < (far ? 2 : 1); ++pass) {
       bool moved = false;
       for (int k = 0; k < ends; ++k)
         for (int ch = 0; ch < 3; ++ch)
-          for (int s = -step; s <= step; s += 2 * step) {
+          for (int s = -step; s <= step && unchanged < 6 * ends; s += 2 * step, ++unchanged) {
             const int v = c->full[k][ch] + s, r = k / 2;
             if (v < 0 || v > top) continue;
             c->full[k][ch] = v;
@@ -361,7 +364,7 @@ void bc6h_refine(const Bc6hTexels* px, int m, uint partition, int anchor, int fa
             bc6h_palette_channel(m, c, r, ch, pal, lineA, lineD);
             const float err = bc6h_sum(px, m, partition, anchor, pal, lineA, lineD, r, c->err, tIdx, tE, tDy);
             const bool better = err < c->err;
-            if (better) c->err = err, moved = true;
+            if (better) c->err = err, moved = true, unchanged = -1;
             else {
               c->full[k][ch] = v - s;
               lineA[r][ch] = keepA, lineD[r][ch] = keepD;
@@ -375,6 +378,7 @@ void bc6h_refine(const Bc6hTexels* px, int m, uint partition, int anchor, int fa
           }
       if (!moved) break;
     }
+  }
   bc6h_store(m, c);
 }
 
