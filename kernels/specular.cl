@@ -148,8 +148,10 @@ inline int equirect_texel(float4 l, float3 d, struct EquirectFrame f, const int 
     u = f.u - (w / (2.0f * PI_F)) * l.x * f.inv_st * (1.0f + l.y * f.cot);
     v = f.v + (h / PI_F) * (0.5f * l.x * l.x * f.cot - l.y);
   }
+  // One wrap covers every draw of a texel off the poles; the clamp keeps the read inside the image for the pole
+  // texels, which specular_fis computes too (specular_fis_pole rewrites them) and where u may be far off or NaN.
   int i = (int)floor(u);
-  i = i < 0 ? i + w : (i >= w ? i - w : i);
+  i = clamp(i < 0 ? i + w : (i >= w ? i - w : i), 0, w - 1);
   return clamp((int)v, 0, h - 1) * w + i;
 }
 
