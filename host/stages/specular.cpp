@@ -197,6 +197,15 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
 
 namespace {
 
+// The bright texels' arguments, which both specular kernels take in this order from argument `first` on.
+void setBrightArgs(cl::Kernel& k, cl_uint first, const SpecularSource& src) {
+  k.setArg(first, src.bright_dir);
+  k.setArg(first + 1, src.bright_energy);
+  k.setArg(first + 2, src.bright_du);
+  k.setArg(first + 3, src.bright_dv);
+  k.setArg(first + 4, cl_int(src.bright_count));
+}
+
 // The quadrature over one pyramid level (kernels/specular.cl specular_quadrature), into dst.
 void enqueueQuadrature(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, const LevelPlan& p, cl::Buffer& dst) {
   const int n = p.face_size, levels = int(src.pyramid_sizes.size());
@@ -210,11 +219,7 @@ void enqueueQuadrature(ClRuntime& cl, cl::Program& prog, const SpecularSource& s
   k.setArg(1, cl_int(src.pyramid_offsets[lv]));
   k.setArg(2, cl_int(p.quadrature_face_size));
   k.setArg(3, texels);
-  k.setArg(4, src.bright_dir);
-  k.setArg(5, src.bright_energy);
-  k.setArg(6, src.bright_du);
-  k.setArg(7, src.bright_dv);
-  k.setArg(8, cl_int(src.bright_count));
+  setBrightArgs(k, 4, src);
   k.setArg(9, a2);
   k.setArg(10, cl_int(n));
   k.setArg(11, dst);
@@ -261,11 +266,7 @@ void enqueueFis(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, con
     k.setArg(3, samples);
     k.setArg(4, cl_int(table.size()));
     k.setArg(5, cl_float(lodOffset));
-    k.setArg(6, src.bright_dir);
-    k.setArg(7, src.bright_energy);
-    k.setArg(8, src.bright_du);
-    k.setArg(9, src.bright_dv);
-    k.setArg(10, cl_int(src.bright_count));
+    setBrightArgs(k, 6, src);
     k.setArg(11, a2);
     k.setArg(12, cl_float(brightScale));
     k.setArg(13, cl_int(n));
