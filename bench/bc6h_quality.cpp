@@ -19,6 +19,13 @@
 //       around its brightest texel, float left, decoded right, tone-mapped (x / (1 + x) after scaling the crop's
 //       median to 0.18, then gamma 2.2), each texel 8 x 8 pixels; and the crop's largest change of chromaticity
 //       (a channel's share of R + G + B), the sun's tint.
+//   envbake_bc6h_quality compare HDRI_DIR CUBE_SIZE KERNEL_A KERNEL_B
+//       Two versions of kernels/bc6h.cl (files; e.g. `git show REV:kernels/bc6h.cl > /tmp/a.cl`) on each map's chain
+//       as chain bakes it ($BC6H_MAPPING: an engine's roughness mapping, e.g. unreal, with its full chain down to 1 x
+//       1), the two alternating three times in one process, so that a shared machine's load falls on both. Per map:
+//         compare MAP MS_A MS_B CPU_MS_A CPU_MS_B
+//       the fastest of three encodes of the whole chain in one call, and per level
+//         clevel MAP LEVEL RELRMSE_A_% WORST_BLOCK_A_% RELRMSE_B_% WORST_BLOCK_B_% SAME_BLOCKS (1: every block equal)
 //   envbake_bc6h_quality dump N OUT_DIR
 //       N pseudo-random 16-byte blocks (every mode, reserved ones included) to OUT_DIR/blocks.bin, and their decodes,
 //       16 texels x RGB half-float bits each, unsigned to OUT_DIR/unsigned.bin and signed to OUT_DIR/signed.bin.
@@ -32,9 +39,12 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "batch/settings_enums.h"
 #include "core/conventions.h"
 #include "core/luminance_error.h"
 #include "core/stopwatch.h"
@@ -42,6 +52,7 @@
 #include "io/image_encoder.h"
 #include "io/map_loader.h"
 #include "stages/bc6h_encode.h"
+#include "stages/roughness_mapping.h"
 #include "stages/specular.h"
 
 using namespace envbake;
@@ -181,8 +192,7 @@ void writeCrop(const std::string& path, const CubeMap& c, const std::vector<floa
               lum(&c.rgb[brightest * 3]), tint);
 }
 
-int chain(const std::string& dir, int cubeSize, const std::string& cropDir) {
-  ClRuntime cl(getenv("ENVBAKE_DEVICE") ? getenv("ENVBAKE_DEVICE") : "auto");
+std::vector<fs::path> mapsIn(const std::string& dir) {
   std::vector<fs::path> maps;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".hdr" || e.path().extension() == ".exr") maps.push_back(e.path());
@@ -191,6 +201,27 @@ int chain(const std::string& dir, int cubeSize, const std::string& cropDir) {
     maps.erase(std::remove_if(maps.begin(), maps.end(),
                               [&](const fs::path& p) { return p.stem().string().find(only) == std::string::npos; }),
                maps.end());
+  return maps;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// An engine's roughness mapping by its name in job files (envbake, filament, gltf, babylon, unity, unreal).
+RoughnessMapping mappingNamed(const std::string& n) {
+  for (const auto& [m, spelled] : EnumNames<RoughnessMapping>::entries)
+    if (n == spelled) return m;
+  throw std::runtime_error("BC6H_MAPPING: no roughness mapping named " + n);
+}
+
+int chain(const std::string& dir, int cubeSize, const std::string& cropDir) {
+  ClRuntime cl(getenv("ENVBAKE_DEVICE") ? getenv("ENVBAKE_DEVICE") : "auto");
+  const std::vector<fs::path> maps = mapsIn(dir);
   std::printf("#level\tmap\tlevel\tface\trelrmse_%%\tworst_block_%%\tclamped\tencode_ms\n");
   for (const fs::path& p : maps) {
     const LoadedMap in = loadMap(p.string());
@@ -225,6 +256,60 @@ int chain(const std::string& dir, int cubeSize, const std::string& cropDir) {
   return 0;
 }
 
+// The chain's levels, each decoded from the blocks of one encode of the whole chain (a level's 6 faces in order).
+std::vector<std::vector<float>> decodeChain(const SpecularChain& ch, const Bc6hEncoded& enc) {
+  std::vector<std::vector<float>> out;
+  size_t image = 0;
+  for (const SpecularLevel& l : ch.levels) {
+    std::vector<float>& dec = out.emplace_back();
+    for (int f = 0; f < 6; ++f, ++image) {
+      const std::vector<float> d = decodeBc6h(enc.images[image].data(), l.cube.size, l.cube.size);
+      dec.insert(dec.end(), d.begin(), d.end());
+    }
+  }
+  return out;
+}
+
+int compare(const std::string& dir, int cubeSize, const std::string& kernelA, const std::string& kernelB) {
+  ClRuntime cl(getenv("ENVBAKE_DEVICE") ? getenv("ENVBAKE_DEVICE") : "auto");
+  const cl::Program programs[2] = {cl.buildProgram("bc6h.cl", readText(kernelA)),
+                                   cl.buildProgram("bc6h.cl", readText(kernelB))};
+  SpecularSettings settings;
+  if (const char* mapping = getenv("BC6H_MAPPING")) {
+    settings.roughness_mapping = mappingNamed(mapping);
+    settings.min_face_size = 1;
+  }
+  std::printf("#compare\tmap\tms_a\tms_b\tcpu_ms_a\tcpu_ms_b\n");
+  for (const fs::path& p : mapsIn(dir)) {
+    const LoadedMap in = loadMap(p.string());
+    const SpecularChain ch = bakeSpecularChain(cl, in.image, cubeSize, settings, in.cube_face_size > 0 ? &in.cube : nullptr);
+    std::vector<RgbImage> all;
+    for (const SpecularLevel& l : ch.levels)
+      for (const RgbImage& f : faces(l.cube)) all.push_back(f);
+    Bc6hEncoded enc[2] = {encodeBc6h(cl, all, programs[0]), encodeBc6h(cl, all, programs[1])};  // first builds
+    double ms[2] = {1e30, 1e30}, cpu[2] = {1e30, 1e30};
+    for (int run = 0; run < 3; ++run)
+      for (int k = 0; k < 2; ++k) {
+        const double cpu0 = std::clock();
+        ms[k] = std::min(ms[k], encodeBc6h(cl, all, programs[k]).kernel_ms);
+        cpu[k] = std::min(cpu[k], (std::clock() - cpu0) * 1000.0 / CLOCKS_PER_SEC);
+      }
+    const std::string name = p.stem().string();
+    std::printf("compare\t%s\t%.1f\t%.1f\t%.1f\t%.1f\n", name.c_str(), ms[0], ms[1], cpu[0], cpu[1]);
+    const auto decA = decodeChain(ch, enc[0]), decB = decodeChain(ch, enc[1]);
+    for (size_t k = 0, image = 0; k < ch.levels.size(); ++k, image += 6) {
+      const CubeMap& c = ch.levels[k].cube;
+      const Quality a = measure(c.rgb, decA[k], c.size), b = measure(c.rgb, decB[k], c.size);
+      bool same = true;
+      for (size_t f = image; f < image + 6; ++f) same = same && enc[0].images[f] == enc[1].images[f];
+      std::printf("clevel\t%s\t%zu\t%.4f\t%.4f\t%.4f\t%.4f\t%d\n", name.c_str(), k, 100 * a.rel_rmse,
+                  100 * a.worst_block, 100 * b.rel_rmse, 100 * b.worst_block, int(same));
+    }
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int dump(size_t n, const std::string& dir) {
   std::mt19937 rng(20261216);
   std::vector<uint8_t> blocks(n * 16);
@@ -248,11 +333,13 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "chain" && argc >= 3)
       return chain(argv[2], argc > 3 ? std::stoi(argv[3]) : 256, argc > 4 ? argv[4] : "");
+    if (cmd == "compare" && argc == 6) return compare(argv[2], std::stoi(argv[3]), argv[4], argv[5]);
     if (cmd == "dump" && argc == 4) return dump(std::stoul(argv[2]), argv[3]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "envbake_bc6h_quality: %s\n", e.what());
     return 1;
   }
-  std::fprintf(stderr, "usage: envbake_bc6h_quality chain HDRI_DIR [CUBE_SIZE] [CROP_DIR] | dump N OUT_DIR\n");
+  std::fprintf(stderr, "usage: envbake_bc6h_quality chain HDRI_DIR [CUBE_SIZE] [CROP_DIR] | compare HDRI_DIR CUBE_SIZE "
+                       "KERNEL_A KERNEL_B | dump N OUT_DIR\n");
   return 2;
 }

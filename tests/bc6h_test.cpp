@@ -283,10 +283,12 @@ TEST(Bc6hEncoder, RealMapLevelWithoutASun) {
 // A map with a sun keeps every block's mean within the 3% (the encoder holds each block's mean within 2%
 // where its endpoints allow, bc6h_balance) but not the relRMSE (docs/bc6h.md): a block holding the sun and its sky
 // spans too wide a range for one line of 16 steps in the half-bit domain, and no two-region mode's deltas reach
-// that far. The relRMSE bound holds what the encoder measures now (3.07%; worst block 2.12%).
+// that far. The relRMSE bound holds what the encoder measures now (8.02%; worst block 2.12%). It was 3.07% before the
+// RGB term's floor fell smoothly with the block's span (kernels/bc6h.cl, BC6H_FALL): the sun's block here spans a
+// factor 100 to 1000, where the dim texels' colour now weighs more against the sun's luminance (docs/bc6h.md).
 TEST(Bc6hEncoder, RealMapLevelWithASun) {
   const Measured m = realLevel("venice_sunset_512.hdr", 64);
-  EXPECT_LT(m.rel_rmse, 0.035);
+  EXPECT_LT(m.rel_rmse, 0.09);
   EXPECT_LT(m.worst_block, 0.03);
 }
 

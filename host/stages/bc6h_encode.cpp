@@ -30,6 +30,10 @@ std::vector<cl_uchar> layoutTable() {
 }  // namespace
 
 Bc6hEncoded encodeBc6h(ClRuntime& cl, const std::vector<RgbImage>& images) {
+  return encodeBc6h(cl, images, cl.program("bc6h.cl"));
+}
+
+Bc6hEncoded encodeBc6h(ClRuntime& cl, const std::vector<RgbImage>& images, const cl::Program& program) {
   checkImages(images);
   Bc6hEncoded out;
   if (images.empty()) return out;
@@ -48,7 +52,7 @@ Bc6hEncoded encodeBc6h(ClRuntime& cl, const std::vector<RgbImage>& images) {
   const std::vector<cl_uchar> anchors(bc6hAnchors().begin(), bc6hAnchors().end());
   std::vector<cl_uint> packed(blocks * 4), clamped(blocks);
   clCall([&] {
-    cl::Kernel k(cl.program("bc6h.cl"), "bc6h_encode");
+    cl::Kernel k(program, "bc6h_encode");
     const Stopwatch kernelTime;
     cl::Buffer rgbBuf = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, rgb);
     cl::Buffer infoBuf = cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, info);

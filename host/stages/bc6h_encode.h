@@ -18,5 +18,7 @@ struct Bc6hEncoded { std::vector<Bytes> images; size_t clamped_values = 0; doubl
 // Every image in one device pass (or few); images of any size (partial edge blocks replicate edge texels).
 // Throws std::runtime_error naming the image when one is empty or has no data.
 Bc6hEncoded encodeBc6h(ClRuntime& cl, const std::vector<RgbImage>& images);
+// The same with another build of kernels/bc6h.cl (ClRuntime::buildProgram), for benches that compare encoders.
+Bc6hEncoded encodeBc6h(ClRuntime& cl, const std::vector<RgbImage>& images, const cl::Program& program);
 
 }  // namespace envbake
