@@ -203,6 +203,30 @@ TEST(Bc6hEncoder, TinyBrightSunStaysASun) {
   // texel's error (its half float's rounding alone is up to 0.05%).
 }
 
+// The block at the rim of st_fagans_interior_1k's light (level 0 at cube 256, face 1, block (9, 7); the texels to 3
+// digits): the light's texels up to 856, dim olive ones down to 0.86, a span of 999. When the RGB term's floor
+// stepped at a factor 1000 this block came out purple: its texels' chromaticity off by up to 0.146 (docs/bc6h.md, the
+// crops). Now 0.057.
+TEST(Bc6hEncoder, DimTexelsBesideALightKeepTheirColour) {
+  const std::vector<float> rgb = {
+      1.16f, 0.884f, 0.377f, 1.01f, 0.78f,  0.316f, 0.905f, 0.697f, 0.263f, 0.857f, 0.661f, 0.242f,
+      1.84f, 1.36f,  0.661f, 1.28f, 0.968f, 0.426f, 1.12f,  0.863f, 0.363f, 0.948f, 0.731f, 0.283f,
+      25.6f, 19.0f,  12.2f,  2.71f, 1.97f,  1.02f,  1.67f,  1.23f,  0.597f, 1.1f,   0.844f, 0.352f,
+      856,   637,    418,    474,   354,    233,    82.7f,  62.1f,  39.0f,  1.98f,  1.49f,  0.764f};
+  const RoundTrip r = roundTrip(rgb, 4, 4);
+  double worst = 0;
+  for (int t = 0; t < 16; ++t) {
+    const float *s = &rgb[size_t(t) * 3], *d = &r.decoded[size_t(t) * 3];
+    if (s[0] > 10) continue;  // the dim texels
+    const double ss = double(s[0]) + s[1] + s[2], sd = double(d[0]) + d[1] + d[2];
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(d[c] / sd - s[c] / ss));
+  }
+  report("light's rim", r);
+  std::printf("[ measured ] BC6H light's rim: dim texels' largest change of chromaticity %.4f\n", worst);
+  EXPECT_LT(worst, 0.08);
+  EXPECT_LT(r.m.worst_block, 0.03);
+}
+
 TEST(Bc6hEncoder, ConstantAndBlack) {
   const int w = 8, h = 8;
   std::vector<float> rgb(size_t(w) * h * 3);
