@@ -107,6 +107,8 @@ TEST(ErrorMessages, ReadsNameThePathAndTheSystemReason) {
 // A bake into a full disk fails with "No space left on device", leaves no manifest and no temporary file, and the
 // report says the same. Needs a small tmpfs, so it runs where the tests may mount one (as root).
 TEST(ErrorMessages, FullDiskSaysNoSpaceLeftAndLeavesNoManifest) {
+  // A run killed while it held the tmpfs leaves it mounted, and the scratch folder could not be emptied.
+  ::umount((fs::temp_directory_path() / "envbake_errors_full" / "disk").c_str());
   const fs::path d = test::scratchFolder("errors_full");
   const fs::path disk = d / "disk";
   if (!mountTinyDisk(disk)) GTEST_SKIP() << "cannot mount a tmpfs here (needs root): " << std::strerror(errno);
