@@ -54,6 +54,8 @@ constant float kBc6hLuma[3] = {0.2126f, 0.7152f, 0.0722f};
 // bc6h_lane_weight computes them per lane.
 constant int kBc6hW3[8] = {0, 9, 18, 27, 37, 46, 55, 64};
 constant int kBc6hW4[16] = {0, 4, 9, 13, 17, 21, 26, 30, 34, 38, 43, 47, 51, 55, 60, 64};
+// Each lane's texel (vectors whose lanes are a block's 16 texels).
+#define BC6H_LANE ((int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
 // Per mode (the specification's 1..14): code, regions, transformed, endpoint bits, delta bits R, G, B.
 constant int kBc6hModes[14][7] = {
     {0x00, 2, 1, 10, 5, 5, 5}, {0x01, 2, 1, 7, 6, 6, 6},  {0x02, 2, 1, 11, 5, 4, 4},  {0x06, 2, 1, 11, 4, 5, 4},
@@ -90,10 +92,10 @@ inline int bc6h_quantize(float u, int bits) {
 
 typedef struct {
   float v[16][3];  // the clamped linear values
-  float t[16][3];  // their targets in the unquantised domain (read as lanes, lt)
-  float w[16];     // least-squares weights (read as lanes, lw)
   float wc[16];    // the weight of a texel's RGB error beside its luminance error
-  float16 lv[3], lt[3], lw, lwc;  // v, t, w and wc again, a vector per channel whose lanes are the texels
+  // v and wc again, the targets in the unquantised domain (lt) and the least-squares weights (lw): vectors whose
+  // lanes are the texels
+  float16 lv[3], lt[3], lw, lwc;
   int far;         // the block spans more than a factor 16
   float ysum;      // the block's sum of luminance
 } Bc6hTexels;
@@ -125,7 +127,7 @@ inline int16 bc6h_lane_weight(int16 k, int steps) {
 // weighted residual of the unquantised fit (the sum of W |t - line|^2, the texels snapped to 16 or 8 steps).
 // All 16 texels at once, as vectors (lanes: texels), those outside the mask weighing 0.
 float bc6h_fit(const Bc6hTexels* px, uint mask, int anchor, int steps, int refits, float a[3], float b[3]) {
-  const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int16 lane = BC6H_LANE;
   const int16 in = (((int16)mask >> lane) & 1) != 0;
   const float16 w = select((float16)0.0f, px->lw, in);
   const float sw = bc6h_lane_sum(w);
@@ -323,11 +325,11 @@ float bc6h_lane_score(const Bc6hTexels* px, int steps, int16 top, const int16 ua
 // Which texels are in the second region of `partition` (-1) and how many palette entries each may use (the anchor
 // texels' indices lose their top bit), for mode m.
 inline int16 bc6h_lane_second(uint partition) {
-  const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int16 lane = BC6H_LANE;
   return -(((int16)partition >> lane) & 1);
 }
 inline int16 bc6h_lane_top(int m, int anchor) {
-  const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int16 lane = BC6H_LANE;
   const int steps = kBc6hModes[m][1] == 2 ? 8 : 16;
   const int16 halved = (lane == 0) | (kBc6hModes[m][1] == 2 ? lane == anchor : (int16)0);
   return select((int16)steps, (int16)(steps / 2), halved);
@@ -425,7 +427,7 @@ uint4 bc6h_pack(global const uchar* layout, int m, int shape, int anchor, const 
 // inside the image were clamped.
 uint bc6h_load(global const float* rgb, int4 im, int bx, int by, Bc6hTexels* px, float* energy) {
   uint nclamped = 0u;
-  float top = 0.0f;
+  float t[3][16], w[16], top = 0.0f;
   for (int i = 0; i < 16; ++i) {
     const int x = min(bx * 4 + (i & 3), im.y - 1), y = min(by * 4 + (i >> 2), im.z - 1);
     const bool inside = bx * 4 + (i & 3) < im.y && by * 4 + (i >> 2) < im.z;
@@ -435,19 +437,19 @@ uint bc6h_load(global const float* rgb, int4 im, int bx, int by, Bc6hTexels* px,
       const float v = clamp(raw, 0.0f, 65504.0f);
       if (inside && !(raw >= 0.0f && raw <= 65504.0f)) ++nclamped;
       px->v[i][c] = v;
-      px->t[i][c] = (bc6h_half_bits(v) + 0.5f) * (64.0f / 31.0f);
+      t[c][i] = (bc6h_half_bits(v) + 0.5f) * (64.0f / 31.0f);
       m = fmax(m, v);
     }
-    px->w[i] = m;
+    w[i] = m;
     top = fmax(top, m);
   }
   float lo = 3.4e38f;
   *energy = 0.0f;
-  for (int i = 0; i < 16; ++i) lo = fmin(lo, px->w[i]);
+  for (int i = 0; i < 16; ++i) lo = fmin(lo, w[i]);
   // A block spanning more than a factor 16 may need its endpoints moved far from the fit (bc6h_refine).
   px->far = top > 16.0f * lo;
   for (int i = 0; i < 16; ++i) {
-    const float r = top / (px->w[i] + clamp(BC6H_REL * BC6H_FALL * lo / top, BC6H_REL_SUN, BC6H_REL) * top + 1e-30f);
+    const float r = top / (w[i] + clamp(BC6H_REL * BC6H_FALL * lo / top, BC6H_REL_SUN, BC6H_REL) * top + 1e-30f);
     px->wc[i] = BC6H_CHROMA * fmin(r * r, BC6H_RELMAX);
     const float y = 0.2126f * px->v[i][0] + 0.7152f * px->v[i][1] + 0.0722f * px->v[i][2];
     *energy += BC6H_LUMA * y * y;
@@ -455,15 +457,14 @@ uint bc6h_load(global const float* rgb, int4 im, int bx, int by, Bc6hTexels* px,
   }
   px->ysum = 0.0f;
   for (int i = 0; i < 16; ++i) px->ysum += 0.2126f * px->v[i][0] + 0.7152f * px->v[i][1] + 0.0722f * px->v[i][2];
-  for (int i = 0; i < 16; ++i) px->w[i] = (px->w[i] + 0.03f * top) * (px->w[i] + 0.03f * top) + 1e-30f;
+  for (int i = 0; i < 16; ++i) w[i] = (w[i] + 0.03f * top) * (w[i] + 0.03f * top) + 1e-30f;
   float lanes[16];
   for (int c = 0; c < 3; ++c) {
     for (int i = 0; i < 16; ++i) lanes[i] = px->v[i][c];
     px->lv[c] = vload16(0, lanes);
-    for (int i = 0; i < 16; ++i) lanes[i] = px->t[i][c];
-    px->lt[c] = vload16(0, lanes);
+    px->lt[c] = vload16(0, t[c]);
   }
-  px->lw = vload16(0, px->w);
+  px->lw = vload16(0, w);
   px->lwc = vload16(0, px->wc);
   return nclamped;
 }
