@@ -58,6 +58,14 @@ inline float3 read_texel(global const float4* pyr, int offset, int np, int face,
   return pyr[offset + (face * stride + y + 1) * stride + x + 1].xyz;
 }
 
+// The sum of a float16's lanes, pairwise.
+inline float lane_sum(float16 v) {
+  const float8 a = v.lo + v.hi;
+  const float4 b = a.lo + a.hi;
+  const float2 c = b.lo + b.hi;
+  return c.x + c.y;
+}
+
 // sum over bright texels of energy * c / t^2 (the lobe without its constant alpha^2 / pi), each texel a point at its
 // centre where the lobe is resolved by it. Where it is not (alpha < 4 rho, rho = du.w its angular half-diagonal) and
 // the texel lies within 17 rho of r, the point is replaced by the lobe's mean over the texel's area: an m x m grid of
@@ -228,6 +236,82 @@ inline void fis_texel(global const float4* pyr, global const int* offsets, int l
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
 }
 
+// fis_draws for READ_BILINEAR, 16 draws at a time: each draw's direction, face, face coordinates, lod and bilinear
+// addresses in float16 / int16 lanes (AVX-512 on PoCL, where the one-draw loop was not vectorised), then each lane's
+// texels read and blended as float4. The host's table holds the draws as 5 planes of `count` floats (a multiple of
+// 16): l.x, l.y, l.z, 0.5 log2(omega_s), and the draw's weight n.l (0 for padding, whose l is (0, 0, 1)).
+// Each lane's bilinear read position on pyramid level lv (face size nb >> lv: the pyramid halves down to 1): the
+// first of its four texels within the level, and the blend weights.
+inline void lane_texel(float16 a, float16 b, int16 f, int16 lv, int nb, int* at, float* fx, float* fy, int* stride) {
+  const int16 np = (int16)(nb) >> lv;
+  const float16 npf = convert_float16(np);
+  const float16 x = (a + 1.0f) * 0.5f * npf + 0.5f, y = (b + 1.0f) * 0.5f * npf + 0.5f;
+  const int16 x0 = min(convert_int16(x), np), y0 = min(convert_int16(y), np), s = np + 2;
+  vstore16(x - convert_float16(x0), 0, fx);
+  vstore16(y - convert_float16(y0), 0, fy);
+  vstore16(s, 0, stride);
+  vstore16((f * s + y0) * s + x0, 0, at);
+}
+
+inline float4 lane_bilinear(global const float4* p, int stride, float fx, float fy) {
+  return mix(mix(p[0], p[1], fx), mix(p[stride], p[stride + 1], fx), fy);
+}
+
+inline float4 fis_draws_lanes(global const float4* pyr, global const int* offsets, int levels,
+                              global const float* table, int count, float lod_offset, float3 r, float3 tx,
+                              float3 ty) {
+  float4 sum = (float4)(0.0f);
+  float wsum = 0.0f;
+  const float top = (float)(levels - 1);
+  const int second = levels - 2 < 0 ? 0 : levels - 2, nb = offsets[levels];
+  for (int t = 0; t < count; t += 16) {
+    const float16 lx = vload16(0, table + t), ly = vload16(0, table + count + t), lz = vload16(0, table + 2 * count + t);
+    const float16 dx = lx * tx.x + ly * ty.x + lz * r.x, dy = lx * tx.y + ly * ty.y + lz * r.y,
+                  dz = lx * tx.z + ly * ty.z + lz * r.z;
+    const float16 ax = fabs(dx), ay = fabs(dy), az = fabs(dz);
+    // direction_to_face in lanes: ties go to x, then y.
+    const int16 on_x = ax >= ay && ax >= az, on_y = !on_x && ay >= az;
+    const float16 m = select(select(az, ay, on_y), ax, on_x);
+    const float16 ua = select(select(select(-dx, dx, dz > 0.0f), dx, on_y), select(dz, -dz, dx > 0.0f), on_x);
+    const float16 ub = select(select(-dy, select(-dz, dz, dy > 0.0f), on_y), -dy, on_x);
+    const float16 a = ua / m, b = ub / m;
+    const int16 f = select(select(select((int16)(5), (int16)(4), dz > 0.0f), select((int16)(3), (int16)(2), dy > 0.0f), on_y),
+                           select((int16)(1), (int16)(0), dx > 0.0f), on_x);
+    const float16 lod = clamp(vload16(0, table + 3 * count + t) + lod_offset - 1.5f * native_log2(m), 0.0f, top);
+    const int16 l0 = min(convert_int16(lod), (int16)(second)), l1 = min(l0 + 1, (int16)(levels - 1));
+    int lv[16], i0[16], s0[16], i1[16], s1[16];
+    float fx0[16], fy0[16], fx1[16], fy1[16], fl[16], wt[16];
+    vstore16(l0, 0, lv);
+    vstore16(levels > 1 ? lod - convert_float16(l0) : (float16)(0.0f), 0, fl);
+    vstore16(vload16(0, table + 4 * count + t), 0, wt);
+    lane_texel(a, b, f, l0, nb, i0, fx0, fy0, s0);
+    lane_texel(a, b, f, l1, nb, i1, fx1, fy1, s1);
+    for (int k = 0; k < 16; ++k) {
+      float4 v = lane_bilinear(pyr + offsets[lv[k]] + i0[k], s0[k], fx0[k], fy0[k]);
+      if (fl[k] > 0.0f) v = mix(v, lane_bilinear(pyr + offsets[lv[k] + 1] + i1[k], s1[k], fx1[k], fy1[k]), fl[k]);
+      sum += v * wt[k];
+      wsum += wt[k];
+    }
+  }
+  return (float4)(sum.xyz, wsum);
+}
+
+kernel void specular_fis_lanes(global const float4* pyr, global const int* offsets, int levels,
+                               global const float* table, int count, float lod_offset,
+                               global const float4* bright_dir, global const float4* bright_energy,
+                               global const float4* bright_du, global const float4* bright_dv, int bright_count,
+                               float a2, float bright_scale, int n, global float4* dst) {
+  const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
+  if (i >= n || j >= n) return;
+  const float3 r = texel_direction(face, i, j, n);
+  const float3 up = fabs(r.y) < 0.99999f ? (float3)(0.0f, 1.0f, 0.0f) : (float3)(1.0f, 0.0f, 0.0f);
+  const float3 tx = normalize(cross(up, r)), ty = cross(r, tx);
+  const float4 acc = fis_draws_lanes(pyr, offsets, levels, table, count, lod_offset, r, tx, ty);
+  float3 val = acc.w > 0.0f ? acc.xyz / acc.w : (float3)(0.0f);
+  if (bright_count > 0) val += bright_scale * bright_sum(r, bright_dir, bright_energy, bright_du, bright_dv, bright_count, a2);
+  dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
+}
+
 // base_read: a BaseRead. A lobe narrower than a base texel reads the source's own texels as the constant patches they
 // are (the function the reference integrates): the equirect remainder itself, or the base where it is the source's
 // cube. A bilinear read, or a cube resampled from an equirect, would be another function of the map, and under such
@@ -254,31 +338,30 @@ kernel void specular_fis_pole(global const float4* pyr, global const int* offset
             bright_count, a2, bright_scale, n, base_read, src_rem, sw, sh, yaw_cos, yaw_sin, reach, dst, 1);
 }
 
-kernel void specular_quadrature(global const float4* pyr, int offset, int np, global const float4* texels,
-                                global const float4* bright_dir, global const float4* bright_energy,
-                                global const float4* bright_du, global const float4* bright_dv, int bright_count,
-                                float a2, int n, global float4* dst) {
+// specular_quadrature's terms, 16 texels at a time in float16 lanes (AVX-512 on PoCL; the scalar loop it replaced was
+// not vectorised): the host's table holds the level's texels as 7 planes of `count` floats, count a multiple of 16
+// (padding has omega 0): direction x, y, z, exact solid angle omega, and the texel's r, g, b.
+kernel void specular_quadrature(global const float* table, int count, global const float4* bright_dir,
+                                global const float4* bright_energy, global const float4* bright_du,
+                                global const float4* bright_dv, int bright_count, float a2, int n,
+                                global float4* dst) {
   const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
   if (i >= n || j >= n) return;
   const float3 r = texel_direction(face, i, j, n);
-  const int stride = np + 2;
-  float3 num = (float3)(0.0f);
-  float den = 0.0f;
-  int t = 0;
-  for (int f = 0; f < 6; ++f)
-    for (int y = 0; y < np; ++y) {
-      global const float4* row = pyr + offset + (f * stride + y + 1) * stride + 1;
-      for (int x = 0; x < np; ++x, ++t) {
-        const float4 d = texels[t];
-        const float c = dot(r, d.xyz);
-        if (c <= 0.0f) continue;
-        const float q = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
-        const float w = d.w * c / (q * q);
-        num += w * row[x].xyz;
-        den += w;
-      }
-    }
+  float16 nr = (float16)(0.0f), ng = (float16)(0.0f), nb = (float16)(0.0f), den = (float16)(0.0f);
+  for (int t = 0; t < count; t += 16) {
+    const float16 c = r.x * vload16(0, table + t) + r.y * vload16(0, table + count + t) +
+                      r.z * vload16(0, table + 2 * count + t);
+    const float16 q = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
+    const float16 w = select((float16)(0.0f), vload16(0, table + 3 * count + t) * c / (q * q), c > 0.0f);
+    nr += w * vload16(0, table + 4 * count + t);
+    ng += w * vload16(0, table + 5 * count + t);
+    nb += w * vload16(0, table + 6 * count + t);
+    den += w;
+  }
+  float3 num = (float3)(lane_sum(nr), lane_sum(ng), lane_sum(nb));
+  const float wsum = lane_sum(den);
   if (bright_count > 0) num += bright_sum(r, bright_dir, bright_energy, bright_du, bright_dv, bright_count, a2);
-  const float3 val = den > 0.0f ? num / den : (float3)(0.0f);
+  const float3 val = wsum > 0.0f ? num / wsum : (float3)(0.0f);
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
 }

@@ -61,6 +61,20 @@ std::vector<cl_float4> fisTable(int count, double alpha) {
   return t;
 }
 
+// The draw table as specular_fis_lanes reads it: 5 planes of `count` floats (a multiple of 16), l.x, l.y, l.z,
+// 0.5 log2(omega_s) and the weight n.l; padding is l = (0, 0, 1) with weight 0.
+std::vector<float> fisLaneTable(const std::vector<cl_float4>& draws, int& count) {
+  count = int((draws.size() + 15) / 16 * 16);
+  std::vector<float> t(size_t(5) * count, 0.0f);
+  for (int k = 0; k < count; ++k) {
+    const bool real = size_t(k) < draws.size();
+    const cl_float4 l = real ? draws[size_t(k)] : cl_float4{{0.f, 0.f, 1.f, 0.f}};
+    for (int c = 0; c < 4; ++c) t[size_t(c) * count + k] = l.s[c];
+    t[size_t(4) * count + k] = real ? l.s[2] : 0.0f;
+  }
+  return t;
+}
+
 // How far from R a draw that FIS reads at lod 0 can land: the largest |l.x|, |l.y| over the draws whose lod is 0 at
 // a face's centre (it is larger elsewhere), the bound kernels/specular.cl equirect_texel's series rest on.
 float sourceReadReach(const std::vector<cl_float4>& table, double lodOffset) {
@@ -86,15 +100,28 @@ PoleRange poleRange(int n, int width, double reach) {
   return {first, last - first + 1, 2, 2};
 }
 
-// Unit centre direction and exact solid angle of every texel of a face-size n cube, face-major.
-std::vector<cl_float4> texelTable(int n) {
-  std::vector<cl_float4> t;
-  t.reserve(size_t(6) * n * n);
+// The quadrature's table for pyramid level lv (kernels/specular.cl specular_quadrature): its texels, face-major, as 7
+// planes of `count` floats (a multiple of 16, the padding with omega 0): the unit centre direction x, y, z, the exact
+// solid angle, and the texel's r, g, b, read back from the device pyramid without its borders.
+std::vector<float> quadratureTable(ClRuntime& cl, const SpecularSource& src, size_t lv, int& count) {
+  const int np = src.pyramid_sizes[lv], stride = np + 2;
+  std::vector<cl_float4> level(size_t(6) * stride * stride);
+  cl.queue().enqueueReadBuffer(src.pyramid, CL_TRUE, src.pyramid_offsets[lv] * sizeof(cl_float4),
+                               level.size() * sizeof(cl_float4), level.data());
+  const int texels = 6 * np * np;
+  count = (texels + 15) / 16 * 16;
+  std::vector<float> t(size_t(7) * count, 0.0f);
+  std::vector<double> omega(size_t(np) * np);  // the same on every face
+  for (int j = 0; j < np; ++j)
+    for (int i = 0; i < np; ++i) omega[size_t(j) * np + i] = cubeTexelSolidAngle(i, j, np);
+  int k = 0;
   for (int f = 0; f < 6; ++f)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const Vec3 d = glm::normalize(cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
-        t.push_back({{float(d.x), float(d.y), float(d.z), float(cubeTexelSolidAngle(i, j, n))}});
+    for (int j = 0; j < np; ++j)
+      for (int i = 0; i < np; ++i, ++k) {
+        const Vec3 d = glm::normalize(cubeDirection(f, texelCoord(i, np), texelCoord(j, np)));
+        const cl_float4& v = level[(size_t(f) * stride + j + 1) * stride + i + 1];
+        const float plane[7] = {float(d.x), float(d.y), float(d.z), float(omega[size_t(j) * np + i]), v.s[0], v.s[1], v.s[2]};
+        for (int c = 0; c < 7; ++c) t[size_t(c) * count + k] = plane[c];
       }
   return t;
 }
@@ -209,20 +236,18 @@ void setBrightArgs(cl::Kernel& k, cl_uint first, const SpecularSource& src) {
 // The quadrature over one pyramid level (kernels/specular.cl specular_quadrature), into dst.
 void enqueueQuadrature(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, const LevelPlan& p, cl::Buffer& dst) {
   const int n = p.face_size, levels = int(src.pyramid_sizes.size());
-  const float a2 = float(p.alpha * p.alpha);
   const int lv = int(std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), p.quadrature_face_size) -
                      src.pyramid_sizes.begin());
   if (lv >= levels) throw std::runtime_error("quadrature face size is not a pyramid level (internal error)");
-  cl::Buffer texels = upload(cl, texelTable(p.quadrature_face_size));
+  int count = 0;
+  cl::Buffer table = upload(cl, quadratureTable(cl, src, size_t(lv), count));
   cl::Kernel k(prog, "specular_quadrature");
-  k.setArg(0, src.pyramid);
-  k.setArg(1, cl_int(src.pyramid_offsets[lv]));
-  k.setArg(2, cl_int(p.quadrature_face_size));
-  k.setArg(3, texels);
-  setBrightArgs(k, 4, src);
-  k.setArg(9, a2);
-  k.setArg(10, cl_int(n));
-  k.setArg(11, dst);
+  k.setArg(0, table);
+  k.setArg(1, cl_int(count));
+  setBrightArgs(k, 2, src);
+  k.setArg(7, cl_float(p.alpha * p.alpha));
+  k.setArg(8, cl_int(n));
+  k.setArg(9, dst);
   cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
 }
 
@@ -255,6 +280,24 @@ void enqueueFis(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, con
   const BaseRead read = fisBaseRead(src, p.alpha, nb);
   const double yaw = src.source_yaw_deg * kPi / 180.0;
   const float reach = sourceReadReach(table, lodOffset);
+  if (read == BaseRead::Bilinear) {
+    int count = 0;
+    cl::Buffer lanes = upload(cl, fisLaneTable(table, count));
+    cl::Kernel k(prog, "specular_fis_lanes");
+    k.setArg(0, src.pyramid);
+    k.setArg(1, src.offsets);
+    k.setArg(2, cl_int(levels));
+    k.setArg(3, lanes);
+    k.setArg(4, cl_int(count));
+    k.setArg(5, cl_float(lodOffset));
+    setBrightArgs(k, 6, src);
+    k.setArg(11, a2);
+    k.setArg(12, cl_float(brightScale));
+    k.setArg(13, cl_int(n));
+    k.setArg(14, dst);
+    cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
+    return;
+  }
   // specular_fis computes every texel; for an equirect read, specular_fis_pole then rewrites those near the poles.
   for (const char* name : {"specular_fis", "specular_fis_pole"}) {
     const bool pole = name == std::string("specular_fis_pole");
