@@ -91,14 +91,18 @@ kernel void resample_footprint(global const float* src, global const float* keep
   int jlo, jhi, klo, khi, fjlo, fjhi, fklo = 0, fkhi = gw - 1;
   bool all_columns = true;
   {
-    const float rho = rho0 + PI_F / h;
+    // Margins: a texel's polygon takes its parallels as chords, whose great circles bulge poleward by at most
+    // (dphi^2 / 16) (dphi = 2 pi / w, or a cell's width), so rows reach that far past their nominal edges; its
+    // meridian sides are exact. The cap's bounds need no more than that, and 1e-5 for rounding.
+    const float dphi_t = 2.0f * PI_F / w, sag = dphi_t * dphi_t / 16.0f + 1e-5f;
+    const float rho = rho0 + sag;
     jlo = clamp((int)floor((theta_c - rho) / PI_F * h), 0, h - 1);
     jhi = clamp((int)floor((theta_c + rho) / PI_F * h), 0, h - 1);
     klo = 0;
     khi = w - 1;
     const float sr = sin(rho);
     if (theta_c - rho > 0.0f && theta_c + rho < PI_F && sr < st) {
-      const float dphi = asin(sr / st) + 2.0f * PI_F / w;
+      const float dphi = asin(sr / st) + 1e-5f;
       klo = (int)floor((phi_c - dphi + PI_F) / (2.0f * PI_F) * w);
       khi = (int)floor((phi_c + dphi + PI_F) / (2.0f * PI_F) * w);
       if (khi - klo >= w) {
@@ -153,11 +157,12 @@ kernel void resample_footprint(global const float* src, global const float* keep
           float frac = 1.0f;
           if (lo.x < a0 || hi.x > a1 || lo.y < b0 || hi.y > b1) {
             const float full = weighted_area(poly, 4);
+            // Only the sides the quad crosses: clipping by a side it lies within returns it unchanged.
             int count = 4;
-            count = clip_axis(poly, count, 0, a0, 1.0f);
-            count = clip_axis(poly, count, 0, a1, -1.0f);
-            count = clip_axis(poly, count, 1, b0, 1.0f);
-            count = clip_axis(poly, count, 1, b1, -1.0f);
+            if (lo.x < a0) count = clip_axis(poly, count, 0, a0, 1.0f);
+            if (hi.x > a1) count = clip_axis(poly, count, 0, a1, -1.0f);
+            if (lo.y < b0) count = clip_axis(poly, count, 1, b0, 1.0f);
+            if (hi.y > b1) count = clip_axis(poly, count, 1, b1, -1.0f);
             frac = (count >= 3 && full > 0.0f) ? weighted_area(poly, count) / full : 0.0f;
             if (frac <= 0.0f) continue;
           }

@@ -9,8 +9,10 @@
 // - Quadrature over a pyramid level of face size np: relRMSE ~ 0.12 / (alpha np)^2 + 0.3 / np^2, np >= 8: the lobe
 //   must span a few of the level's texels, and the level's texels must be small next to the map's own structure
 //   (the second term, fitted to dikhololo_night, the worst map at np = 4 and 8). Its cost does not depend on the map.
-// - Cost per output texel: FIS ~ 12 N (a draw reads 8 texels and costs about twelve quadrature terms, measured),
-//   quadrature 6 np^2. Auto takes the cheaper of the two that meets the target.
+// - Cost per output texel: FIS ~ 29 N, quadrature 6 np^2 terms. Both kernels work in float16 lanes; a draw reads 8
+//   texels, which no lane can load together, and costs about 29 quadrature terms (measured on pedestrian_overpass,
+//   cube 256: 46 M draws/s against 1.35 G terms/s; docs/performance.md). Auto takes the cheaper of the two that
+//   meets the target.
 #include "stages/specular_plan.h"
 
 #include <algorithm>
@@ -24,7 +26,7 @@ namespace {
 constexpr double kFisCoefficient = 0.0077, kFisAlphaExponent = 1.6, kFisExponent = 0.7;
 constexpr double kQuadCoefficient = 0.12, kQuadCoarseCoefficient = 0.3;
 constexpr int kMinFisSamples = 32, kMaxFisSamples = 4096, kMinQuadFace = 8;
-constexpr double kFisCostPerDraw = 12.0;
+constexpr double kFisCostPerDraw = 29.0;
 // The bright-texel threshold T / mean: above it a texel is split off and summed exactly as a point on every
 // specular level (host/stages/bright_texels.h); it rises when more than maxBrightTexels texels are above it. The
 // same 16 as host/stages/resample.h's kFineOverMean by choice, not by necessity: that one picks the texels level 0's
