@@ -4,6 +4,8 @@
 #include <cctype>
 
 #include "gpu/kernel_sources.h"
+#include "gpu/program_cache.h"
+#include "core/sha256.h"
 #include "core/out_of_memory.h"
 
 namespace envbake {
@@ -167,10 +169,13 @@ cl::Program ClRuntime::buildProgram(const std::string& file, const std::string& 
   // #line directives make build-log line numbers refer to the right file.
   const std::string text = "#line 1 \"kernels/conventions.cl\"\n" + conv->second + "\n#line 1 \"kernels/" + file +
                            "\"\n" + source;
+  const char* options = "-cl-std=CL1.2";
+  const std::string key = programCacheKey(text, options);
+  if (std::optional<cl::Program> cached = cachedProgram(key, options)) return *cached;
   cl::Program program;
   try {
     program = cl::Program(context_, text);
-    program.build({device_}, "-cl-std=CL1.2");
+    program.build({device_}, options);
   } catch (const cl::Error& e) {
     std::string log;
     try {
@@ -179,7 +184,39 @@ cl::Program ClRuntime::buildProgram(const std::string& file, const std::string& 
     }
     throw ClError("building kernels/" + file + " failed: " + clErrorName(e.err()) + "\n" + log);
   }
+  storeProgram(key, program);
   return program;
+}
+
+std::string ClRuntime::programCacheKey(const std::string& text, const char* options) const {
+  std::string what = info_.platform + "\n" + info_.name + "\n" + info_.version + "\n" + options + "\n";
+  try {
+    what += device_.getInfo<CL_DRIVER_VERSION>() + "\n" + device_.getInfo<CL_DEVICE_VERSION>() + "\n";
+  } catch (const cl::Error&) {
+  }
+  what += text;
+  return sha256Bytes(what.data(), what.size());
+}
+
+std::optional<cl::Program> ClRuntime::cachedProgram(const std::string& key, const char* options) {
+  const std::string binary = readCachedProgram(key);
+  if (binary.empty()) return std::nullopt;
+  try {
+    cl::Program program(context_, {device_}, cl::Program::Binaries{std::vector<unsigned char>(binary.begin(), binary.end())});
+    program.build({device_}, options);
+    return program;
+  } catch (const cl::Error&) {
+    return std::nullopt;  // a binary the driver no longer takes: built again from source, and stored anew
+  }
+}
+
+void ClRuntime::storeProgram(const std::string& key, const cl::Program& program) {
+  if (!kernelCacheDir() || !programSeenBefore(key)) return;
+  try {
+    const std::vector<std::vector<unsigned char>> binaries = program.getInfo<CL_PROGRAM_BINARIES>();
+    if (binaries.size() == 1) writeCachedProgram(key, std::string(binaries[0].begin(), binaries[0].end()));
+  } catch (const cl::Error&) {
+  }
 }
 
 }  // namespace envbake

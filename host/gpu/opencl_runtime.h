@@ -7,6 +7,7 @@
 
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,7 +53,8 @@ class ClRuntime {
   // Builds kernels/conventions.cl followed by kernels/<file> (cached per file). A build failure throws
   // ClError carrying the kernel file name and the full build log.
   cl::Program& program(const std::string& file);
-  // Builds kernels/conventions.cl followed by source, reporting failures as from kernels/<file>.
+  // Builds kernels/conventions.cl followed by source, reporting failures as from kernels/<file>; from the binary kept
+  // by an earlier run when there is one (host/gpu/program_cache.h), and keeps this one's.
   cl::Program buildProgram(const std::string& file, const std::string& source);
 
   // Held around every piece of device work when jobs run on several host threads (envbake bake --jobs N): the
@@ -60,6 +62,9 @@ class ClRuntime {
   std::mutex& deviceMutex() { return device_mutex_; }
 
  private:
+  std::string programCacheKey(const std::string& text, const char* options) const;
+  std::optional<cl::Program> cachedProgram(const std::string& key, const char* options);
+  void storeProgram(const std::string& key, const cl::Program& program);
   DeviceInfo info_;
   cl::Device device_;
   cl::Context context_;
