@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/parallel_for.h"
 #include "io/atomic_file.h"
 #include "io/cube_orientation.h"
 #include "io/gltf_light.h"
@@ -151,13 +152,16 @@ std::vector<Bytes> babylonRgbdPngs(const CubeMap& level, const std::string& what
   spec.attribute("oiio:UnassociatedAlpha", 1);  // D is a divider, not coverage: never premultiply
   spec.attribute("Software", "envbake");
   spec.attribute("DateTime", "");  // a re-bake is byte-identical
-  std::vector<Bytes> pngs;
-  for (int f = 0; f < 6; ++f) {
-    const LdrEncoded enc = encodeLdr(b.at(f, 0, 0), texels, preset);
-    if (clippedTexels) *clippedTexels += enc.clipped_texels;
-    pngs.push_back(encodeImage(what + " face " + std::to_string(f), "png", spec, OIIO::TypeDesc::UINT8,
-                               enc.rgba.data()));
-  }
+  // The six faces are encoded on every hardware thread.
+  std::vector<Bytes> pngs(6);
+  std::vector<size_t> clipped(6, 0);
+  parallelFor(6, [&](size_t f) {
+    const LdrEncoded enc = encodeLdr(b.at(int(f), 0, 0), texels, preset);
+    clipped[f] = enc.clipped_texels;
+    pngs[f] = encodeImage(what + " face " + std::to_string(f), "png", spec, OIIO::TypeDesc::UINT8, enc.rgba.data());
+  });
+  if (clippedTexels)
+    for (size_t c : clipped) *clippedTexels += c;
   return pngs;
 }
 

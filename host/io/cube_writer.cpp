@@ -16,6 +16,7 @@
 
 #include "io/atomic_file.h"
 #include "core/conventions.h"
+#include "core/parallel_for.h"
 #include "batch/path_template.h"
 #include "io/cube_orientation.h"
 #include "io/cube_layouts.h"
@@ -210,32 +211,44 @@ void writePngImage(const ProductSink& out, const std::string& rel, const Image& 
   }
 }
 
-// The faces and equirect layouts: a file per image, each listed with what decodes it.
+// One image of the faces or equirect layouts: its file, and its manifest entry into e.
+void writeImage(const ProductSink& out, const CubeFileId& id, const Image& im, const OutputFormat& f,
+                const LdrPreset& preset, json& e) {
+  const std::string rel = filePath(f, id, im.name);
+  e["path"] = rel;
+  if (!im.face.empty()) e["face"] = im.face;
+  e["layout"] = name(f.layout);
+  if (f.frame != CubeFrame::Envbake) e["frame"] = name(f.frame);
+  if (f.engine != Engine::None) e["engine"] = name(f.engine);
+  e["width"] = im.width;
+  e["height"] = im.height;
+  e["format"] = name(f.format);
+  switch (f.format) {
+    case ImageFormat::Exr: writeExrImage(out, rel, im, f.exr, e); break;
+    case ImageFormat::Hdr: writeHdrImage(out, rel, im, e); break;
+    case ImageFormat::Png: writePngImage(out, rel, im, preset, e); break;
+    case ImageFormat::Ktx2:
+    case ImageFormat::Dds:
+    case ImageFormat::Env: break;  // containers: host/products/container_files.h
+  }
+}
+
+// The faces and equirect layouts: a file per image, each listed with what decodes it. The images are encoded on
+// every hardware thread (the device is idle meanwhile); entries and warnings keep the images' order.
 void writeImages(const ProductSink& out, const CubeFileId& id, const CubeMap& cube, const OutputFormat& f,
                  const json& entry) {
   const std::vector<Image> images = layoutImages(cube, f.layout);
   const LdrPreset preset = f.format == ImageFormat::Png ? productPreset(f, images) : LdrPreset{};
-  for (const Image& im : images) {
-    const std::string rel = filePath(f, id, im.name);
-    fs::create_directories((out.dir / rel).parent_path());
-    json e = entry;
-    e["path"] = rel;
-    if (!im.face.empty()) e["face"] = im.face;
-    e["layout"] = name(f.layout);
-    if (f.frame != CubeFrame::Envbake) e["frame"] = name(f.frame);
-    if (f.engine != Engine::None) e["engine"] = name(f.engine);
-    e["width"] = im.width;
-    e["height"] = im.height;
-    e["format"] = name(f.format);
-    switch (f.format) {
-      case ImageFormat::Exr: writeExrImage(out, rel, im, f.exr, e); break;
-      case ImageFormat::Hdr: writeHdrImage(out, rel, im, e); break;
-      case ImageFormat::Png: writePngImage(out, rel, im, preset, e); break;
-      case ImageFormat::Ktx2:
-      case ImageFormat::Dds:
-      case ImageFormat::Env: break;  // containers: host/products/container_files.h
-    }
-    out.files.push_back(e);
+  for (const Image& im : images) fs::create_directories((out.dir / filePath(f, id, im.name)).parent_path());
+  std::vector<json> entries(images.size(), entry);
+  std::vector<std::vector<std::string>> warnings(images.size());
+  parallelFor(images.size(), [&](size_t k) {
+    json unused = json::array();
+    writeImage(ProductSink{out.dir, unused, warnings[k]}, id, images[k], f, preset, entries[k]);
+  });
+  for (size_t k = 0; k < images.size(); ++k) {
+    out.files.push_back(entries[k]);
+    out.warnings.insert(out.warnings.end(), warnings[k].begin(), warnings[k].end());
   }
 }
 

@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "core/conventions.h"
+#include "core/stopwatch.h"
 #include "io/atomic_file.h"
 #include "io/babylon_env.h"
 #include "io/gltf_light.h"
@@ -57,6 +58,7 @@ ProductResult bakeGltfLightProduct(const ProductContext& cx, const Sh9& irradian
                            "and the specular chain's is " + std::to_string(size0));
     return out;
   }
+  const Stopwatch sw;
   std::filesystem::create_directories(cx.dir / "gltf_light");
   std::vector<GltfSpecularLevel> levels;
   size_t clipped = 0;
@@ -74,6 +76,7 @@ ProductResult bakeGltfLightProduct(const ProductContext& cx, const Sh9& irradian
        {"encoding", "glTF 2.0 with an EXT_lights_image_based light: irradianceCoefficients are the SH9 E coefficients "
                     "with entries 1, 4, 5 negated (Babylon.js's basis and its left-handed x mirror); the faces are the "
                     "gltf_light/ PNGs (docs/engine_files.md)"}}));
+  out.timings_ms.push_back({"gltf_light", sw.ms()});
   return out;
 }
 
