@@ -44,7 +44,7 @@ void expectWritten(const Fixture& f, const ProductResult& r, Product product) {
     EXPECT_TRUE(fs::is_regular_file(f.dir / m.path)) << m.path;
     EXPECT_EQ(manifestFile(m.json).path, m.path);  // the entry reads back to itself
   }
-  EXPECT_EQ(r.timings_ms.empty(), product == Product::GltfLight) << name(product);  // the light takes no time worth timing
+  EXPECT_FALSE(r.timings_ms.empty()) << name(product);  // the glTF light too: its PNG faces take a share of a bake
 }
 
 }  // namespace
