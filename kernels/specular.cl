@@ -81,6 +81,19 @@ inline float bright_lobe(float3 r, float3 l, float a2) {
   return c / (t * t);
 }
 
+// One bright texel's lobe mean over its area (the m x m grid above), where the lobe does not resolve it.
+inline float3 bright_near(float3 r, float3 d, float3 u, float3 v, float rho, float3 energy, float a2) {
+  const float scale = fmax(sqrt(a2), length(r - d) - rho);
+  const int m = clamp((int)ceil(16.0f * rho / scale), 1, 16);
+  float s = 0.0f;
+  for (int y = 0; y < m; ++y)
+    for (int x = 0; x < m; ++x) {
+      const float sx = (2.0f * x + 1.0f) / m - 1.0f, sy = (2.0f * y + 1.0f) / m - 1.0f;
+      s += bright_lobe(r, normalize(d + sx * u + sy * v), a2);
+    }
+  return energy * (s / (float)(m * m));
+}
+
 inline float3 bright_sum(float3 r, global const float4* dir, global const float4* energy, global const float4* du,
                          global const float4* dv, int count, float a2) {
   float3 acc = (float3)(0.0f);
@@ -88,16 +101,7 @@ inline float3 bright_sum(float3 r, global const float4* dir, global const float4
     const float c = dot(r, dir[k].xyz);
     const float rho = du[k].w, reach = 17.0f * rho;
     if (a2 < 16.0f * rho * rho && c > 1.0f - 0.5f * reach * reach) {
-      const float3 d = dir[k].xyz, u = du[k].xyz, v = dv[k].xyz;
-      const float scale = fmax(sqrt(a2), length(r - d) - rho);
-      const int m = clamp((int)ceil(16.0f * rho / scale), 1, 16);
-      float s = 0.0f;
-      for (int y = 0; y < m; ++y)
-        for (int x = 0; x < m; ++x) {
-          const float sx = (2.0f * x + 1.0f) / m - 1.0f, sy = (2.0f * y + 1.0f) / m - 1.0f;
-          s += bright_lobe(r, normalize(d + sx * u + sy * v), a2);
-        }
-      acc += energy[k].xyz * (s / (float)(m * m));
+      acc += bright_near(r, dir[k].xyz, du[k].xyz, dv[k].xyz, rho, energy[k].xyz, a2);
       continue;
     }
     if (c <= 0.0f) continue;
@@ -105,6 +109,34 @@ inline float3 bright_sum(float3 r, global const float4* dir, global const float4
     acc += energy[k].xyz * (c / (t * t));
   }
   return acc;
+}
+
+// bright_sum, 16 bright texels at a time in float16 lanes: the host's table holds them as 7 planes of `lanes` floats
+// (a multiple of 16; padding has energy 0 and rho 0): direction x, y, z, energy r, g, b, and rho. A lane whose texel
+// the lobe does not resolve takes bright_near, one texel at a time, from the float4 arrays.
+inline float3 bright_sum_lanes(float3 r, global const float* table, int lanes, global const float4* dir,
+                               global const float4* energy, global const float4* du, global const float4* dv,
+                               float a2) {
+  float16 sr = (float16)(0.0f), sg = (float16)(0.0f), sb = (float16)(0.0f);
+  float3 acc = (float3)(0.0f);
+  for (int t = 0; t < lanes; t += 16) {
+    const float16 c = r.x * vload16(0, table + t) + r.y * vload16(0, table + lanes + t) +
+                      r.z * vload16(0, table + 2 * lanes + t);
+    const float16 rho = vload16(0, table + 6 * lanes + t), reach = 17.0f * rho;
+    const int16 near = a2 < 16.0f * rho * rho && c > 1.0f - 0.5f * reach * reach;
+    const float16 q = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
+    const float16 w = select((float16)(0.0f), c / (q * q), c > 0.0f && !near);
+    sr += w * vload16(0, table + 3 * lanes + t);
+    sg += w * vload16(0, table + 4 * lanes + t);
+    sb += w * vload16(0, table + 5 * lanes + t);
+    if (any(near)) {
+      int flags[16];
+      vstore16(near, 0, flags);
+      for (int k = 0; k < 16; ++k)
+        if (flags[k]) acc += bright_near(r, dir[t + k].xyz, du[t + k].xyz, dv[t + k].xyz, du[t + k].w, energy[t + k].xyz, a2);
+    }
+  }
+  return acc + (float3)(lane_sum(sr), lane_sum(sg), lane_sum(sb));
 }
 
 // atan2(y, x) in [-pi, pi] to about 1e-6 rad: a minimax polynomial for atan on [0, 1], pure arithmetic (PoCL's
@@ -300,7 +332,8 @@ kernel void specular_fis_lanes(global const float4* pyr, global const int* offse
                                global const float* table, int count, float lod_offset,
                                global const float4* bright_dir, global const float4* bright_energy,
                                global const float4* bright_du, global const float4* bright_dv, int bright_count,
-                               float a2, float bright_scale, int n, global float4* dst) {
+                               float a2, float bright_scale, int n, global const float* bright_lanes,
+                               int bright_lane_count, global float4* dst) {
   const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
   if (i >= n || j >= n) return;
   const float3 r = texel_direction(face, i, j, n);
@@ -308,7 +341,9 @@ kernel void specular_fis_lanes(global const float4* pyr, global const int* offse
   const float3 tx = normalize(cross(up, r)), ty = cross(r, tx);
   const float4 acc = fis_draws_lanes(pyr, offsets, levels, table, count, lod_offset, r, tx, ty);
   float3 val = acc.w > 0.0f ? acc.xyz / acc.w : (float3)(0.0f);
-  if (bright_count > 0) val += bright_scale * bright_sum(r, bright_dir, bright_energy, bright_du, bright_dv, bright_count, a2);
+  if (bright_count > 0)
+    val += bright_scale * bright_sum_lanes(r, bright_lanes, bright_lane_count, bright_dir, bright_energy, bright_du,
+                                           bright_dv, a2);
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
 }
 
@@ -344,7 +379,7 @@ kernel void specular_fis_pole(global const float4* pyr, global const int* offset
 kernel void specular_quadrature(global const float* table, int count, global const float4* bright_dir,
                                 global const float4* bright_energy, global const float4* bright_du,
                                 global const float4* bright_dv, int bright_count, float a2, int n,
-                                global float4* dst) {
+                                global const float* bright_lanes, int bright_lane_count, global float4* dst) {
   const int i = get_global_id(0), j = get_global_id(1), face = get_global_id(2);
   if (i >= n || j >= n) return;
   const float3 r = texel_direction(face, i, j, n);
@@ -361,7 +396,8 @@ kernel void specular_quadrature(global const float* table, int count, global con
   }
   float3 num = (float3)(lane_sum(nr), lane_sum(ng), lane_sum(nb));
   const float wsum = lane_sum(den);
-  if (bright_count > 0) num += bright_sum(r, bright_dir, bright_energy, bright_du, bright_dv, bright_count, a2);
+  if (bright_count > 0)
+    num += bright_sum_lanes(r, bright_lanes, bright_lane_count, bright_dir, bright_energy, bright_du, bright_dv, a2);
   const float3 val = wsum > 0.0f ? num / wsum : (float3)(0.0f);
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
 }

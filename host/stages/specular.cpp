@@ -150,6 +150,30 @@ int remainderCubeSize(int inputSize, int n0, int base) {
   return nb;
 }
 
+// A bright texel's angular half-diagonal, about |du + dv| (kernels/specular.cl bright_sum's rho).
+float brightRho(const BrightTexel& b) {
+  return float(std::max(glm::length(b.du + b.dv), glm::length(b.du - b.dv)));
+}
+
+// The bright texels as kernels/specular.cl bright_sum_lanes reads them: 7 planes of `lanes` floats (a multiple of 16),
+// direction x, y, z, energy r, g, b, and rho (the angular half-diagonal, as bright_du's w); padding has energy 0,
+// rho 0 and direction +Z.
+std::vector<float> brightLaneTable(const std::vector<BrightTexel>& texels, int& lanes) {
+  lanes = int((texels.size() + 15) / 16 * 16);
+  std::vector<float> t(size_t(7) * lanes, 0.0f);
+  for (int k = 0; k < lanes; ++k) {
+    if (size_t(k) >= texels.size()) {
+      t[size_t(2) * lanes + k] = 1.0f;
+      continue;
+    }
+    const BrightTexel& b = texels[size_t(k)];
+    const float rho = brightRho(b);
+    const float plane[7] = {b.dir.x, b.dir.y, b.dir.z, b.energy[0], b.energy[1], b.energy[2], rho};
+    for (int c = 0; c < 7; ++c) t[size_t(c) * lanes + k] = plane[c];
+  }
+  return t;
+}
+
 }  // namespace
 
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int n0, double thresholdOverMean,
@@ -200,12 +224,12 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
     for (const BrightTexel& b : split.texels) {
       bdir.push_back({{b.dir.x, b.dir.y, b.dir.z, 0.f}});
       benergy.push_back({{b.energy[0], b.energy[1], b.energy[2], 0.f}});
-      // w: the texel's angular half-diagonal, about |du + dv| (kernels/specular.cl bright_sum).
-      const float rho = float(std::max(glm::length(b.du + b.dv), glm::length(b.du - b.dv)));
+      const float rho = brightRho(b);
       bdu.push_back({{b.du.x, b.du.y, b.du.z, rho}});
       bdv.push_back({{b.dv.x, b.dv.y, b.dv.z, rho}});
     }
     src.bright_count = int(bdir.size());
+    src.bright_lane_table = upload(cl, brightLaneTable(split.texels, src.bright_lanes));
     src.pyramid = upload(cl, pyr.rgba);
     src.bright_dir = upload(cl, bdir);
     src.bright_energy = upload(cl, benergy);
@@ -247,7 +271,9 @@ void enqueueQuadrature(ClRuntime& cl, cl::Program& prog, const SpecularSource& s
   setBrightArgs(k, 2, src);
   k.setArg(7, cl_float(p.alpha * p.alpha));
   k.setArg(8, cl_int(n));
-  k.setArg(9, dst);
+  k.setArg(9, src.bright_lane_table);
+  k.setArg(10, cl_int(src.bright_lanes));
+  k.setArg(11, dst);
   cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
 }
 
@@ -294,7 +320,9 @@ void enqueueFis(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, con
     k.setArg(11, a2);
     k.setArg(12, cl_float(brightScale));
     k.setArg(13, cl_int(n));
-    k.setArg(14, dst);
+    k.setArg(14, src.bright_lane_table);
+    k.setArg(15, cl_int(src.bright_lanes));
+    k.setArg(16, dst);
     cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
     return;
   }
@@ -355,6 +383,8 @@ SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSiz
   tail.bright_energy = src.bright_energy;
   tail.bright_du = src.bright_du;
   tail.bright_dv = src.bright_dv;
+  tail.bright_lane_table = src.bright_lane_table;
+  tail.bright_lanes = src.bright_lanes;
   tail.source_rem = src.source_rem;  // unread: a tail's base is coarser than the source (base_at_source false)
   tail.pyramid_sizes.assign(at, src.pyramid_sizes.end());
   for (size_t k = first; k < src.pyramid_offsets.size(); ++k) tail.pyramid_offsets.push_back(src.pyramid_offsets[k] - base);

@@ -52,6 +52,9 @@ struct SpecularSource {
   std::vector<size_t> pyramid_offsets;
   cl::Buffer pyramid, offsets, bright_dir, bright_energy, bright_du, bright_dv;
   int bright_count = 0;
+  // The bright texels again as 7 planes of bright_lanes floats (kernels/specular.cl bright_sum_lanes).
+  cl::Buffer bright_lane_table;
+  int bright_lanes = 0;
   std::string level0_method;  // how level 0 was made, in words
   bool base_at_source = false;  // the base's texels are as fine as the source's (no finer base is taken from it)
   // An equirect source whose base is at its resolution, on the device as its own texels: the remainder (radiance
