@@ -16,6 +16,10 @@
 // - specular_quadrature: deterministic quadrature over every texel of one pyramid level, weighted by w and the
 //   texel's exact solid angle (host table), normalised by the same sum: exact for a constant map.
 //
+// The loops over draws, texels and bright texels run 16 at a time in float16 lanes (specular_fis_lanes,
+// specular_quadrature, bright_sum_lanes), which PoCL compiles to AVX-512; it vectorised none of the one-at-a-time
+// loops. specular_fis keeps one draw at a time for the narrow levels that read texels as they are.
+//
 // Pyramid faces carry a one-texel border copied from the neighbouring faces, so bilinear reads cross face
 // edges without a seam.
 

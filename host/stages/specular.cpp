@@ -293,7 +293,31 @@ BaseRead fisBaseRead(const SpecularSource& src, double alpha, double nb) {
   return equirect ? BaseRead::SourceTexels : narrow ? BaseRead::BaseTexels : BaseRead::Bilinear;
 }
 
-// FIS (kernels/specular.cl specular_fis, and specular_fis_pole for an equirect read), into dst.
+// FIS with bilinear reads, 16 draws at a time (kernels/specular.cl specular_fis_lanes), into dst.
+void enqueueFisLanes(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, const LevelPlan& p,
+                     const std::vector<cl_float4>& draws, double lodOffset, double brightScale, cl::Buffer& dst) {
+  const int n = p.face_size;
+  int count = 0;
+  cl::Buffer lanes = upload(cl, fisLaneTable(draws, count));
+  cl::Kernel k(prog, "specular_fis_lanes");
+  k.setArg(0, src.pyramid);
+  k.setArg(1, src.offsets);
+  k.setArg(2, cl_int(src.pyramid_sizes.size()));
+  k.setArg(3, lanes);
+  k.setArg(4, cl_int(count));
+  k.setArg(5, cl_float(lodOffset));
+  setBrightArgs(k, 6, src);
+  k.setArg(11, cl_float(p.alpha * p.alpha));
+  k.setArg(12, cl_float(brightScale));
+  k.setArg(13, cl_int(n));
+  k.setArg(14, src.bright_lane_table);
+  k.setArg(15, cl_int(src.bright_lanes));
+  k.setArg(16, dst);
+  cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
+}
+
+// FIS (kernels/specular.cl: specular_fis_lanes for bilinear reads, else specular_fis, and specular_fis_pole for an
+// equirect read), into dst.
 void enqueueFis(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, const LevelPlan& p, cl::Buffer& dst) {
   const int n = p.face_size, levels = int(src.pyramid_sizes.size());
   const float a2 = float(p.alpha * p.alpha);
@@ -306,26 +330,7 @@ void enqueueFis(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, con
   const BaseRead read = fisBaseRead(src, p.alpha, nb);
   const double yaw = src.source_yaw_deg * kPi / 180.0;
   const float reach = sourceReadReach(table, lodOffset);
-  if (read == BaseRead::Bilinear) {
-    int count = 0;
-    cl::Buffer lanes = upload(cl, fisLaneTable(table, count));
-    cl::Kernel k(prog, "specular_fis_lanes");
-    k.setArg(0, src.pyramid);
-    k.setArg(1, src.offsets);
-    k.setArg(2, cl_int(levels));
-    k.setArg(3, lanes);
-    k.setArg(4, cl_int(count));
-    k.setArg(5, cl_float(lodOffset));
-    setBrightArgs(k, 6, src);
-    k.setArg(11, a2);
-    k.setArg(12, cl_float(brightScale));
-    k.setArg(13, cl_int(n));
-    k.setArg(14, src.bright_lane_table);
-    k.setArg(15, cl_int(src.bright_lanes));
-    k.setArg(16, dst);
-    cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
-    return;
-  }
+  if (read == BaseRead::Bilinear) return enqueueFisLanes(cl, prog, src, p, table, lodOffset, brightScale, dst);
   // specular_fis computes every texel; for an equirect read, specular_fis_pole then rewrites those near the poles.
   for (const char* name : {"specular_fis", "specular_fis_pole"}) {
     const bool pole = name == std::string("specular_fis_pole");
