@@ -272,10 +272,6 @@ inline void fis_texel(global const float4* pyr, global const int* offsets, int l
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
 }
 
-// fis_draws for READ_BILINEAR, 16 draws at a time: each draw's direction, face, face coordinates, lod and bilinear
-// addresses in float16 / int16 lanes (AVX-512 on PoCL, where the one-draw loop was not vectorised), then each lane's
-// texels read and blended as float4. The host's table holds the draws as 5 planes of `count` floats (a multiple of
-// 16): l.x, l.y, l.z, 0.5 log2(omega_s), and the draw's weight n.l (0 for padding, whose l is (0, 0, 1)).
 // Each lane's bilinear read position on pyramid level lv (face size nb >> lv: the pyramid halves down to 1): the
 // first of its four texels within the level, and the blend weights.
 inline void lane_texel(float16 a, float16 b, int16 f, int16 lv, int nb, int* at, float* fx, float* fy, int* stride) {
@@ -293,6 +289,10 @@ inline float4 lane_bilinear(global const float4* p, int stride, float fx, float 
   return mix(mix(p[0], p[1], fx), mix(p[stride], p[stride + 1], fx), fy);
 }
 
+// fis_draws for READ_BILINEAR, 16 draws at a time: each draw's direction, face, face coordinates, lod and bilinear
+// addresses in float16 / int16 lanes (AVX-512 on PoCL, where the one-draw loop was not vectorised), then each lane's
+// texels read and blended as float4. The host's table holds the draws as 5 planes of `count` floats (a multiple of
+// 16): l.x, l.y, l.z, 0.5 log2(omega_s), and the draw's weight n.l (0 for padding, whose l is (0, 0, 1)).
 inline float4 fis_draws_lanes(global const float4* pyr, global const int* offsets, int levels,
                               global const float* table, int count, float lod_offset, float3 r, float3 tx,
                               float3 ty) {
