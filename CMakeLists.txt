@@ -18,6 +18,10 @@ if(_oiio_inc)
   set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
 endif()
 find_package(OpenEXR REQUIRED)
+find_package(PNG REQUIRED)
+# Debian's libstb-dev (stb_image / stb_image_write, for Radiance .hdr): headers as <stb/stb_image.h>, libstb.so.
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -56,8 +60,23 @@ target_include_directories(envbake_core PUBLIC ${CMAKE_SOURCE_DIR}/host)
 target_compile_definitions(envbake_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
   ENVBAKE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(envbake_core PUBLIC OpenCL::OpenCL OpenImageIO::OpenImageIO OpenEXR::OpenEXR
+target_include_directories(envbake_core PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(envbake_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG ${STB_LIBRARY} ${CMAKE_DL_LIBS}
   yaml-cpp nlohmann_json::nlohmann_json glm::glm zstd::libzstd_shared OpenSSL::Crypto Threads::Threads)
+
+# OpenImageIO reads the input formats envbake's own readers do not (TIFF, JPEG, ...). It lives in a module that
+# the core loads only when such a file comes (host/io/oiio_reader.h): linked into the executable, its 250 shared
+# libraries would cost every run half a second before main. The module sits beside envbake in the build tree and
+# in <libdir>/envbake when installed.
+include(GNUInstallDirs)
+add_library(envbake_oiio MODULE ${CMAKE_SOURCE_DIR}/host/oiio_module/oiio_image_reader.cpp)
+target_include_directories(envbake_oiio PRIVATE ${CMAKE_SOURCE_DIR}/host)
+target_link_libraries(envbake_oiio PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(envbake_oiio PROPERTIES PREFIX "lib" OUTPUT_NAME envbake_oiio
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+file(RELATIVE_PATH _oiio_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/envbake)
+target_compile_definitions(envbake_core PRIVATE ENVBAKE_OIIO_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}"
+  ENVBAKE_OIIO_MODULE_FROM_BIN="${_oiio_from_bin}")
 
 file(GLOB ENVBAKE_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/tools/*.cpp)
 add_library(envbake_tools STATIC ${ENVBAKE_TOOLS_SOURCES})
@@ -65,6 +84,7 @@ target_link_libraries(envbake_tools PUBLIC envbake_core)
 
 add_executable(envbake host/cli/main.cpp)
 target_link_libraries(envbake PRIVATE envbake_tools CLI11::CLI11)
+add_dependencies(envbake envbake_oiio)
 
 include(cmake/install.cmake)
 

@@ -5,6 +5,7 @@ target_link_libraries(envbake_bench PRIVATE envbake_tools benchmark::benchmark)
 # Per-level luminance relRMSE of envbake's and cmgen's specular levels against the CPU reference (bench/vs-cmgen).
 add_executable(envbake_level_error level_error.cpp)
 target_link_libraries(envbake_level_error PRIVATE envbake_tools)
+add_dependencies(envbake_level_error envbake_oiio)
 
 # Error and cost of every way of baking each specular level, against the brute-force reference (the plan's rule).
 add_executable(envbake_specular_sweep specular_sweep.cpp)

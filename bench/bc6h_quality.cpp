@@ -30,7 +30,6 @@
 //       N pseudo-random 16-byte blocks (every mode, reserved ones included) to OUT_DIR/blocks.bin, and their decodes,
 //       16 texels x RGB half-float bits each, unsigned to OUT_DIR/unsigned.bin and signed to OUT_DIR/signed.bin.
 #include <Imath/half.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
@@ -51,6 +50,7 @@
 #include "io/bc6h_decoder.h"
 #include "io/image_encoder.h"
 #include "io/map_loader.h"
+#include "io/png_codec.h"
 #include "stages/bc6h_encode.h"
 #include "stages/roughness_mapping.h"
 #include "stages/specular.h"
@@ -175,8 +175,7 @@ void writeCrop(const std::string& path, const CubeMap& c, const std::vector<floa
               px[(size_t(Y) * W + X) * 3 + ch] = uint8_t(std::lround(255 * std::clamp(tone, 0.0, 1.0)));
             }
       }
-  OIIO::ImageSpec spec(W, H, 3, OIIO::TypeDesc::UINT8);
-  writeImageFile(path, "png", spec, OIIO::TypeDesc::UINT8, px.data());
+  writeImageFile(path, encodePng(path, W, H, 3, 8, px.data()));
   // The sun's tint: the largest change of chromaticity (each channel's share of R + G + B) over the crop's texels.
   double tint = 0;
   for (int y = 0; y < kw; ++y)

@@ -28,7 +28,6 @@
 //
 // cmgen's files, levels, alphas and face mapping: host/tools/cmgen_levels.h. It ignores OpenEXR's envmap attribute, so
 // a latlong EXR is compared with the reference in the file's own orientation (yaw 0) for cmgen.
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <array>

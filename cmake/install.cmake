@@ -1,10 +1,12 @@
 # Install rules and the Debian package (scripts/package).
-#   cmake --install BUILD [--prefix P]  installs P/bin/envbake (kernels embedded), the example job files in
+#   cmake --install BUILD [--prefix P]  installs P/bin/envbake (kernels embedded), its OpenImageIO module in
+#                                       P/<libdir>/envbake, the example job files in
 #                                       P/share/envbake/configs and the documentation in P/share/doc/envbake
 #                                       (README.md and docs/).
 #   cpack (from BUILD)                  builds envbake_<version>_amd64.deb, its run-time dependencies declared.
 include(GNUInstallDirs)
 install(TARGETS envbake RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS envbake_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/envbake)  # host/io/oiio_reader.h
 install(FILES configs/demo.yaml configs/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/envbake/configs)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")  # README's links hold

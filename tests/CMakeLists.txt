@@ -3,7 +3,9 @@ include(GoogleTest)
 file(GLOB ENVBAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/stability/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/test_support.cpp)
 add_executable(envbake_tests ${ENVBAKE_TEST_SOURCES})
-target_link_libraries(envbake_tests PRIVATE envbake_tools GTest::gtest_main)
+# The tests read and write files with OpenImageIO as an independent check of envbake's own readers and writers.
+target_link_libraries(envbake_tests PRIVATE envbake_tools OpenImageIO::OpenImageIO GTest::gtest_main)
+add_dependencies(envbake_tests envbake_oiio)
 target_compile_definitions(envbake_tests PRIVATE
   ENVBAKE_EXE="$<TARGET_FILE:envbake>"
   ENVBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

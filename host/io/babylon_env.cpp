@@ -12,7 +12,7 @@
 #include "io/atomic_file.h"
 #include "io/cube_orientation.h"
 #include "io/gltf_light.h"
-#include "io/image_encoder.h"
+#include "io/png_codec.h"
 #include "io/ldr_encoding.h"
 
 namespace envbake {
@@ -147,18 +147,14 @@ std::vector<Bytes> babylonRgbdPngs(const CubeMap& level, const std::string& what
   const CubeMap b = toBabylonLeftHanded(level);
   const LdrPreset preset = ldrPreset(PngPreset::Babylon);
   const size_t texels = size_t(b.size) * b.size;
-  OIIO::ImageSpec spec(b.size, b.size, 4, OIIO::TypeDesc::UINT8);
-  spec.alpha_channel = 3;
-  spec.attribute("oiio:UnassociatedAlpha", 1);  // D is a divider, not coverage: never premultiply
-  spec.attribute("Software", "envbake");
-  spec.attribute("DateTime", "");  // a re-bake is byte-identical
   // The six faces are encoded on every hardware thread.
   std::vector<Bytes> pngs(6);
   std::vector<size_t> clipped(6, 0);
   parallelFor(6, [&](size_t f) {
     const LdrEncoded enc = encodeLdr(b.at(int(f), 0, 0), texels, preset);
     clipped[f] = enc.clipped_texels;
-    pngs[f] = encodeImage(what + " face " + std::to_string(f), "png", spec, OIIO::TypeDesc::UINT8, enc.rgba.data());
+    // D is a divider, not coverage: the PNG keeps alpha unassociated.
+    pngs[f] = encodePng(what + " face " + std::to_string(f), b.size, b.size, 4, 8, enc.rgba.data());
   });
   if (clippedTexels)
     for (size_t c : clipped) *clippedTexels += c;

@@ -1,8 +1,6 @@
 // Babylon.js .env reader; what it checks and undoes is in babylon_env_reader.h, the format in babylon_env.h.
 #include "io/babylon_env_reader.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -12,6 +10,7 @@
 #include "io/cube_orientation.h"
 #include "io/file_reading.h"
 #include "io/ldr_encoding.h"
+#include "io/png_codec.h"
 
 namespace envbake {
 
@@ -61,22 +60,18 @@ BabylonPolynomial readPolynomial(const json& irradiance, const std::string& path
 }
 
 // The RGBA bytes of one PNG, width x width, alpha left unassociated.
-std::vector<uint8_t> decodePng(const Bytes& png, int width, const std::string& path, const std::string& what) {
-  OIIO::Filesystem::IOMemReader memory(png.data(), png.size());
-  OIIO::Filesystem::IOProxy* proxy = &memory;
-  OIIO::ImageSpec config;
-  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::create("png");
-  OIIO::ImageSpec spec;
-  if (!in || !in->open(what + ".png", spec, config)) fail(path, what + " is not a readable PNG");
-  if (spec.width != width || spec.height != width || spec.nchannels != 4)
-    fail(path, what + " is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
-                   std::to_string(spec.nchannels) + " channels, not " + std::to_string(width) + "x" +
-                   std::to_string(width) + " RGBA");
-  std::vector<uint8_t> rgba(size_t(width) * width * 4);
-  if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, rgba.data())) fail(path, what + " does not decode");
-  return rgba;
+std::vector<uint8_t> facePixels(const Bytes& png, int width, const std::string& path, const std::string& what) {
+  PngImage img;
+  try {
+    img = decodePng(what, png.data(), png.size());
+  } catch (const std::runtime_error& e) {
+    fail(path, what + " is not a readable PNG (" + e.what() + ")");
+  }
+  if (img.width != width || img.height != width || img.channels != 4 || img.bit_depth != 8)
+    fail(path, what + " is " + std::to_string(img.width) + "x" + std::to_string(img.height) + " with " +
+                   std::to_string(img.channels) + " channels of " + std::to_string(img.bit_depth) + " bits, not " +
+                   std::to_string(width) + "x" + std::to_string(width) + " 8-bit RGBA");
+  return std::move(img.bytes);
 }
 
 // Level k's six images and their decoded cube (envbake's orientation).
@@ -93,7 +88,7 @@ void readLevel(const Bytes& bytes, size_t dataStart, const json& mipmaps, int k,
     if (pos < 0 || len <= 0 || dataStart + pos + len > double(bytes.size()))
       fail(path, what + " lies outside the file");
     images[f].assign(bytes.begin() + dataStart + size_t(pos), bytes.begin() + dataStart + size_t(pos + len));
-    const std::vector<uint8_t> rgba = decodePng(images[f], size, path, what);
+    const std::vector<uint8_t> rgba = facePixels(images[f], size, path, what);
     decodeLdr(rgba.data(), size_t(size) * size, preset, babylon.at(f, 0, 0));
   }
   env.images.push_back(std::move(images));

@@ -1,15 +1,5 @@
 #include "io/cube_writer.h"
 
-#include <ImfChannelList.h>
-#include <ImfCompression.h>
-#include <ImfEnvmapAttribute.h>
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfOutputFile.h>
-#include <ImfStandardAttributes.h>
-#include <ImfStdIO.h>
-#include <Imath/half.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,22 +21,6 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-Imf::Compression exrCompression(ExrCompression c) {
-  switch (c) {
-    case ExrCompression::None: return Imf::NO_COMPRESSION;
-    case ExrCompression::Rle: return Imf::RLE_COMPRESSION;
-    case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
-    case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
-    case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
-    case ExrCompression::Pxr24: return Imf::PXR24_COMPRESSION;
-    case ExrCompression::B44: return Imf::B44_COMPRESSION;
-    case ExrCompression::B44a: return Imf::B44A_COMPRESSION;
-    case ExrCompression::Dwaa: return Imf::DWAA_COMPRESSION;
-    case ExrCompression::Dwab: return Imf::DWAB_COMPRESSION;
-  }
-  return Imf::ZIP_COMPRESSION;
-}
-
 // The preset a PNG format asks for: custom, a named one, or by encoding (karis for RGBM, babylon for RGBD), with
 // the format's range and gamma where it gives them (an auto range is set per product, productPreset).
 LdrPreset presetFor(const OutputFormat& f) {
@@ -63,52 +37,8 @@ LdrPreset presetFor(const OutputFormat& f) {
 
 size_t writeExrCubeStrip(const std::string& path, const CubeMap& cube, const ExrSettings& s) {
   int w = 0, h = 0;
-  std::vector<float> rgb = layoutFromCube(cube, CubeLayout::ExrCubeStrip, &w, &h);
-  size_t clamped = 0;
-  const bool half = s.pixel == ExrPixel::Half;
-  for (size_t t = 0; t < rgb.size(); ++t) {
-    if (!std::isfinite(rgb[t]))
-      throw std::runtime_error(path + ": texel " + std::to_string(t / 3) + " is not finite (internal error)");
-    if (half && rgb[t] > kHalfMax) {
-      rgb[t] = kHalfMax;
-      ++clamped;
-    }
-  }
-  std::string bytes;
-  try {
-    Imf::Header header(w, h);
-    header.compression() = exrCompression(s.compression);
-    Imf::addEnvmap(header, Imf::ENVMAP_CUBE);
-    const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
-    for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(type));
-    std::vector<Imath::half> hv;
-    Imf::FrameBuffer fb;
-    if (half) {
-      hv.resize(rgb.size());
-      for (size_t t = 0; t < rgb.size(); ++t) hv[t] = Imath::half(rgb[t]);
-      for (int c = 0; c < 3; ++c)
-        fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B",
-                  Imf::Slice(Imf::HALF, reinterpret_cast<char*>(hv.data() + c), 3 * sizeof(Imath::half),
-                             3 * sizeof(Imath::half) * w));
-    } else {
-      for (int c = 0; c < 3; ++c)
-        fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B",
-                  Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgb.data() + c), 3 * sizeof(float),
-                             3 * sizeof(float) * w));
-    }
-    // Encoded in memory (Imf::StdOSStream), written by writeFileAtomically: I/O errors carry the OS's reason.
-    Imf::StdOSStream memory;
-    {
-      Imf::OutputFile file(memory, header);
-      file.setFrameBuffer(fb);
-      file.writePixels(h);
-    }
-    bytes = memory.str();
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot encode the OpenEXR cube map: " + e.what());
-  }
-  writeFileAtomically(path, bytes);
-  return clamped;
+  const std::vector<float> rgb = layoutFromCube(cube, CubeLayout::ExrCubeStrip, &w, &h);
+  return writeExrRgb(path, w, h, rgb.data(), s, ExrEnvmap::Cube).clamped_values;
 }
 
 namespace {

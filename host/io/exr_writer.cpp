@@ -1,16 +1,16 @@
 #include "io/exr_writer.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "io/exr_codec.h"
 #include "io/image_encoder.h"
 
 namespace envbake {
 
-ExrWriteResult writeExrRgb(const std::string& path, int width, int height, const float* rgb, const ExrSettings& s) {
+ExrWriteResult writeExrRgb(const std::string& path, int width, int height, const float* rgb, const ExrSettings& s,
+                           ExrEnvmap envmap) {
   const size_t n = size_t(width) * height * 3;
   std::vector<float> data(rgb, rgb + n);
   ExrWriteResult r;
@@ -23,12 +23,13 @@ ExrWriteResult writeExrRgb(const std::string& path, int width, int height, const
       ++r.clamped_values;
     }
   }
-  OIIO::ImageSpec spec(width, height, 3, s.pixel == ExrPixel::Float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF);
-  spec.attribute("compression", name(s.compression));
-  spec.attribute("oiio:ColorSpace", "Linear");
-  spec.attribute("Software", "envbake");
-  spec.attribute("DateTime", "");  // no capture date: a re-bake is byte-identical
-  writeImageFile(path, "openexr", spec, OIIO::TypeDesc::FLOAT, data.data());
+  ExrImageView v;
+  v.width = width, v.height = height, v.names = {"R", "G", "B"};
+  v.sample = s.pixel == ExrPixel::Float ? ExrSample::Float : ExrSample::Half;
+  v.data = data.data();
+  v.compression = s.compression;
+  v.envmap = envmap;
+  writeImageFile(path, encodeExr(path, v));
   return r;
 }
 

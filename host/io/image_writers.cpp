@@ -1,6 +1,5 @@
 #include "io/image_writers.h"
 
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +7,8 @@
 #include <stdexcept>
 
 #include "io/image_encoder.h"
+#include "io/png_codec.h"
+#include "io/radiance_hdr_codec.h"
 
 namespace envbake {
 
@@ -22,12 +23,7 @@ void checkSize(const std::string& path, int width, int height) {
 
 void writePngRgba8(const std::string& path, int width, int height, const uint8_t* rgba) {
   checkSize(path, width, height);
-  OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-  spec.alpha_channel = 3;
-  spec.attribute("oiio:UnassociatedAlpha", 1);  // do not un-premultiply: A is a multiplier, not coverage
-  spec.attribute("Software", "envbake");
-  spec.attribute("DateTime", "");  // no capture date: a re-bake is byte-identical
-  writeImageFile(path, "png", spec, OIIO::TypeDesc::UINT8, rgba);
+  writeImageFile(path, encodePng(path, width, height, 4, 8, rgba));
 }
 
 void writeRadianceHdr(const std::string& path, int width, int height, const float* rgb) {
@@ -43,11 +39,7 @@ void writeRadianceHdr(const std::string& path, int width, int height, const floa
   }
   std::vector<float> rounded(rgb, rgb + n);
   for (size_t t = 0; t < n; t += 3) rgbeRound(&rounded[t]);
-  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::FLOAT);
-  spec.attribute("oiio:ColorSpace", "Linear");
-  spec.attribute("Software", "envbake");
-  spec.attribute("DateTime", "");  // no capture date: a re-bake is byte-identical
-  writeImageFile(path, "hdr", spec, OIIO::TypeDesc::FLOAT, rounded.data());
+  writeImageFile(path, encodeRadianceHdr(path, width, height, rounded.data()));
 }
 
 void rgbeRound(float rgb[3]) {

@@ -1,10 +1,9 @@
-// 8-bit PNG (for RGBM / RGBD bytes) and Radiance .hdr (RGBE) writers, through OpenImageIO, atomically.
+// 8-bit PNG (for RGBM / RGBD bytes) and Radiance .hdr (RGBE) writers, atomically (host/io/png_codec.h,
+// radiance_hdr_codec.h).
 //
-// PNG stores unassociated alpha. OpenImageIO treats pixels as associated (premultiplied) unless told otherwise,
-// and would divide RGB by A on output; the PNG here is marked oiio:UnassociatedAlpha, so the bytes go to the
-// file exactly as given: for RGBM / RGBD the alpha byte is a multiplier, not coverage, and a texel with A = 1
-// keeps its RGB. Read such a file back with the same hint (ImageInput config "oiio:UnassociatedAlpha" = 1).
-// No colour-space chunk is asked for: the bytes are an encoding, not sRGB colour.
+// The PNG stores the bytes exactly as given, alpha unassociated: for RGBM / RGBD the alpha byte is a multiplier,
+// not coverage, and a texel with A = 1 keeps its RGB. No colour-space chunk is written: the bytes are an encoding,
+// not sRGB colour.
 //
 // Radiance RGBE keeps a shared 8-bit exponent and three 8-bit mantissas: the channels come back within about
 // 1/128 of the texel's largest channel. It holds no negative values and no Inf / NaN.
@@ -19,7 +18,7 @@ namespace envbake {
 void writePngRgba8(const std::string& path, int width, int height, const uint8_t* rgba);
 
 // The value Radiance RGBE stores for a texel, rounded to the nearest step of its shared exponent: with 2^(e-1) <=
-// max channel < 2^e, every channel becomes a multiple of 2^(e-8). (OpenImageIO's RGBE writer truncates, which is
+// max channel < 2^e, every channel becomes a multiple of 2^(e-8). (The RGBE encoder truncates, which is
 // biased low by up to one step, 0.78% of the max channel; writeRadianceHdr hands it values already on the grid.)
 void rgbeRound(float rgb[3]);
 

@@ -1,14 +1,18 @@
 #include "io/map_loader.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <limits>
 
 #include "io/cube_layouts.h"
+#include "io/exr_codec.h"
 #include "io/file_reading.h"
+#include "io/oiio_reader.h"
+#include "io/png_codec.h"
+#include "io/radiance_hdr_codec.h"
 
 namespace envbake {
 
@@ -61,63 +65,108 @@ struct RawImage {
   std::vector<std::string> warnings;
 };
 
-// Refuses, before anything is allocated, an image whose header declares more than the documented limit.
-void checkDeclaredSize(const std::string& path, int width, int height) {
+// "" when an image of the declared size may be read, else why not: the documented limit.
+std::string sizeRefusal(const std::string& path, int width, int height) {
   const size_t texels = size_t(width) * size_t(height);
-  if (width <= kMaxInputSide && height <= kMaxInputSide && texels <= kMaxInputTexels) return;
-  throw MapError(path + ": its header declares " + std::to_string(width) + "x" + std::to_string(height) + " (" +
-                 std::to_string(texels) + " texels), over envbake's input limit of " + std::to_string(kMaxInputSide) +
-                 " texels a side and " + std::to_string(kMaxInputTexels) + " texels in all; nothing was read");
+  if (width <= kMaxInputSide && height <= kMaxInputSide && texels <= kMaxInputTexels) return "";
+  return path + ": its header declares " + std::to_string(width) + "x" + std::to_string(height) + " (" +
+         std::to_string(texels) + " texels), over envbake's input limit of " + std::to_string(kMaxInputSide) +
+         " texels a side and " + std::to_string(kMaxInputTexels) + " texels in all; nothing was read";
 }
 
-// The first subimage, mip level 0, the first three channels (one channel is read as grey; alpha is ignored), in
-// strips of rows (of whole tiles in a tiled file), so that a 4096x2048 map costs its own size and little more.
-// LDR formats are sRGB-decoded to linear.
+// Refuses, before anything is allocated, an image whose header declares more than the documented limit.
+std::function<void(int, int)> sizeCheck(const std::string& path) {
+  return [path](int width, int height) {
+    if (std::string why = sizeRefusal(path, width, height); !why.empty()) throw MapError(why);
+  };
+}
+
+float srgbToLinear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
+
+RawImage readExrMap(const std::string& path) {
+  RawImage r;
+  ExrImage e = readExrRgb(path, r.channels, sizeCheck(path));
+  r.format = "openexr";
+  r.width = e.width, r.height = e.height, r.envmap = e.envmap;
+  r.rgb = std::move(e.f);
+  return r;
+}
+
+RawImage readRadianceMap(const std::string& path, const std::string& bytes) {
+  RadianceImage h = decodeRadianceHdr(path, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(),
+                                      sizeCheck(path));
+  RawImage r;
+  r.format = "hdr";
+  r.width = h.width, r.height = h.height, r.channels = 3;
+  r.rgb = std::move(h.rgb);
+  return r;
+}
+
+// Samples scaled to [0, 1], the first three channels (one or two as grey), sRGB-decoded unless gAMA says linear.
+RawImage readPngMap(const std::string& path, const std::string& bytes) {
+  const PngImage p =
+      decodePng(path, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), sizeCheck(path));
+  RawImage r;
+  r.format = "png";
+  r.width = p.width, r.height = p.height, r.channels = p.channels;
+  const size_t texels = size_t(p.width) * p.height, c = size_t(p.channels);
+  const float scale = p.bit_depth == 16 ? 1.0f / 65535.0f : 1.0f / 255.0f;
+  r.rgb.resize(texels * 3);
+  for (size_t t = 0; t < texels; ++t)
+    for (size_t ch = 0; ch < 3; ++ch) {
+      const size_t i = t * c + (c >= 3 ? ch : 0);
+      const float v = (p.bit_depth == 16 ? float(p.words[i]) : float(p.bytes[i])) * scale;
+      r.rgb[t * 3 + ch] = p.linear ? v : srgbToLinear(v);
+    }
+  return r;
+}
+
+RawImage readOiioMap(const std::string& path) {
+  OiioImage o = readWithOpenImageIO(path, sizeRefusal);
+  RawImage r;
+  r.format = o.format;
+  r.width = o.width, r.height = o.height, r.channels = o.channels;
+  if (o.textureformat == "LatLong Environment") r.envmap = ExrEnvmap::Latlong;
+  else if (o.textureformat == "CubeFace Environment") r.envmap = ExrEnvmap::Cube;
+  r.rgb = std::move(o.rgb);
+  if (o.srgb_encoded)  // OpenImageIO returns LDR formats as encoded values (docs/conventions.md)
+    for (float& v : r.rgb) v = srgbToLinear(v);
+  return r;
+}
+
+// The format by the file's first bytes: OpenEXR, Radiance and PNG by envbake's readers, the rest by OpenImageIO.
+// A Radiance file in a form envbake's reader does not take (another row order, XYZE) goes to OpenImageIO too.
+RawImage readByFormat(const std::string& path) {
+  unsigned char head[8] = {};
+  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(head), sizeof head);
+  if (isExr(head, sizeof head)) return readExrMap(path);
+  const bool png = isPng(head, sizeof head);
+  if (!png && !isRadianceHdr(head, sizeof head)) return readOiioMap(path);
+  const std::string bytes = readFileBytes(path);
+  if (png) return readPngMap(path, bytes);
+  try {
+    return readRadianceMap(path, bytes);
+  } catch (const RadianceLayoutError&) {
+    return readOiioMap(path);
+  }
+}
+
+// The first subimage, mip level 0, the first three channels (one channel is read as grey; alpha is ignored).
+// LDR formats are sRGB-decoded to linear. Every failure is a MapError naming the file.
 RawImage readImage(const std::string& path) {
   if (const std::string why = unreadableReason(path); !why.empty()) throw MapError(path + ": cannot read: " + why);
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    std::string err = OIIO::geterror();
-    throw MapError(path + ": cannot read: " + (err.empty() ? "unknown format or unreadable file" : err));
-  }
-  const OIIO::ImageSpec& spec = in->spec();
   RawImage r;
-  r.format = in->format_name();
-  r.channels = spec.nchannels;
-  const std::string texfmt = spec.get_string_attribute("textureformat");
-  if (texfmt == "LatLong Environment") r.envmap = ExrEnvmap::Latlong;
-  else if (texfmt == "CubeFace Environment") r.envmap = ExrEnvmap::Cube;
-  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
-    throw MapError(path + ": image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
-                   std::to_string(spec.nchannels) + " channels, too small for an environment");
-  checkDeclaredSize(path, spec.width, spec.height);
-  r.width = spec.width;
-  r.height = spec.height;
-  r.rgb.assign(size_t(r.width) * r.height * 3, 0.0f);
-  const int nread = std::min(spec.nchannels, 3);
-  const bool tiled = spec.tile_width > 0 && spec.tile_height > 0;
-  const int strip = tiled ? spec.tile_height * std::max(1, 64 / spec.tile_height) : 64;
-  std::vector<float> buf(size_t(r.width) * strip * nread);
-  for (int y0 = 0; y0 < r.height; y0 += strip) {
-    const int y1 = std::min(r.height, y0 + strip);
-    const bool ok = tiled ? in->read_tiles(0, 0, spec.x, spec.x + spec.width, spec.y + y0, spec.y + y1, spec.z,
-                                           spec.z + std::max(1, spec.depth), 0, nread, OIIO::TypeDesc::FLOAT, buf.data())
-                          : in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nread, OIIO::TypeDesc::FLOAT,
-                                               buf.data());
-    if (!ok) throw MapError(path + ": cannot decode pixels: " + in->geterror());
-    const size_t first = size_t(y0) * r.width, count = size_t(y1 - y0) * r.width;
-    for (size_t t = 0; t < count; ++t)
-      for (int ch = 0; ch < 3; ++ch) r.rgb[(first + t) * 3 + ch] = buf[t * nread + (nread == 3 ? ch : 0)];
+  try {
+    r = readByFormat(path);
+  } catch (const MapError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw MapError(e.what());
   }
-  // Some readers (JPEG, TIFF) hand back a truncated file's missing part as grey and only leave a message.
-  if (const std::string err = in->geterror(); !err.empty()) throw MapError(path + ": cannot decode pixels: " + err);
-  if (nread == 2) r.warnings.push_back(path + ": 2 channels; the first is read as grey");
-  if (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16) {
-    // OpenImageIO returns LDR formats as encoded values; decode sRGB to linear (docs/conventions.md).
-    const std::string cs = spec.get_string_attribute("oiio:ColorSpace");
-    if (cs != "Linear" && cs != "linear")
-      for (float& v : r.rgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-  }
+  if (r.width < 1 || r.height < 1 || r.channels < 1)
+    throw MapError(path + ": image is " + std::to_string(r.width) + "x" + std::to_string(r.height) + " with " +
+                   std::to_string(r.channels) + " channels, too small for an environment");
+  if (r.channels == 2) r.warnings.push_back(path + ": 2 channels; the first is read as grey");
   return r;
 }
 

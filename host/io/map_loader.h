@@ -1,4 +1,4 @@
-// Reads an environment map from disk through OpenImageIO and sanitises it: NaN and negative texels become 0,
+// Reads an environment map from disk and sanitises it: NaN and negative texels become 0,
 // +Inf becomes the largest finite value in the map. Each kind is counted so the caller can warn.
 #pragma once
 #include <optional>
@@ -9,11 +9,10 @@
 #include "core/cube_map.h"
 #include "core/equirect_image.h"
 #include "batch/settings_enums.h"
+#include "io/exr_codec.h"
 
 namespace envbake {
 
-// OpenEXR's envmap attribute, as OpenImageIO reports it (textureformat); None when the file has none.
-enum class ExrEnvmap { None, Latlong, Cube };
 template <>
 struct EnumNames<ExrEnvmap> {
   static constexpr std::array<EnumEntry<ExrEnvmap>, 3> entries{
@@ -37,7 +36,7 @@ struct LoadedMap {
   EquirectImage image;        // cube layouts arrive as an equirect 4 x the face size wide
   InputLayout layout = InputLayout::Equirect;  // as read: never Auto
   std::optional<InputLayout> layout_guess;     // what the aspect ratio and envmap attribute suggest, if anything
-  std::string file_format;                     // OpenImageIO format name
+  std::string file_format;                     // OpenImageIO's name of the format: openexr, hdr, png, tiff, ...
   ExrEnvmap envmap = ExrEnvmap::None;
   int channels = 0;
   SanitiseCounts counts;

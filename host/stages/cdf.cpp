@@ -1,6 +1,5 @@
 #include "stages/cdf.h"
 
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <bit>
@@ -11,6 +10,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.h"
+#include "io/exr_codec.h"
 #include "io/image_encoder.h"
 #include "core/conventions.h"
 #include "core/mean_luminance.h"
@@ -290,21 +290,18 @@ std::string writeCdfBinary(const std::string& path, const CdfTables& t) {
 }
 
 namespace {
-void writeSingleChannel(const std::string& path, int rows, int cols, OIIO::TypeDesc type, const void* data) {
-  OIIO::ImageSpec spec(cols, rows, 1, type);
-  spec.channelnames = {"Y"};
-  spec.attribute("compression", "zip");
-  spec.attribute("Software", "envbake");
-  spec.attribute("DateTime", "");  // no capture date: a re-bake is byte-identical
-  writeImageFile(path, "openexr", spec, type, data);
+void writeSingleChannel(const std::string& path, int rows, int cols, ExrSample sample, const void* data) {
+  ExrImageView v;
+  v.width = cols, v.height = rows, v.names = {"Y"}, v.sample = sample, v.data = data;
+  writeImageFile(path, encodeExr(path, v));
 }
 }  // namespace
 
 void writeCdfExr(const std::string& path, int rows, int cols, const float* data) {
-  writeSingleChannel(path, rows, cols, OIIO::TypeDesc::FLOAT, data);
+  writeSingleChannel(path, rows, cols, ExrSample::Float, data);
 }
 void writeCdfExrIndex(const std::string& path, int rows, int cols, const uint32_t* data) {
-  writeSingleChannel(path, rows, cols, OIIO::TypeDesc::UINT32, data);
+  writeSingleChannel(path, rows, cols, ExrSample::Uint, data);
 }
 
 }  // namespace envbake

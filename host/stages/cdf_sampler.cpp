@@ -1,6 +1,5 @@
 #include "stages/cdf_sampler.h"
 
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <bit>
@@ -8,8 +7,10 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <type_traits>
 
 #include "io/file_reading.h"
+#include "io/image_reader.h"
 
 namespace envbake {
 
@@ -28,17 +29,16 @@ std::vector<T> readLittleEndian(const std::string& bytes, size_t offset, size_t 
   return v;
 }
 
+// The first channel of a one-channel EXR (float, or uint32 for T = uint32_t).
 template <class T>
-std::vector<T> readExr(const std::string& path, OIIO::TypeDesc type, int& rows, int& cols) {
-  if (const std::string why = unreadableReason(path); !why.empty()) throw std::runtime_error(path + ": cannot read: " + why);
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw std::runtime_error(path + ": cannot read: " + OIIO::geterror());
-  const OIIO::ImageSpec& s = in->spec();
-  rows = s.height;
-  cols = s.width;
-  std::vector<T> v(size_t(rows) * cols);
-  if (!in->read_image(0, 0, 0, 1, type, v.data())) throw std::runtime_error(path + ": cannot decode: " + in->geterror());
-  return v;
+std::vector<T> readChannel(const std::string& path, int& rows, int& cols) {
+  constexpr bool index = std::is_same_v<T, uint32_t>;
+  ImagePixels p = readImagePixels(path, index ? SampleRead::U32 : SampleRead::Float);
+  if (p.channels != 1) throw std::runtime_error(path + ": has " + std::to_string(p.channels) + " channels, not 1");
+  rows = p.height;
+  cols = p.width;
+  if constexpr (index) return std::move(p.u32);
+  else return std::move(p.f);
 }
 
 // The index k with cdf[k] <= u < cdf[k + 1] among cdf[0..n], skipping empty intervals.
@@ -83,13 +83,13 @@ EnvironmentSampler EnvironmentSampler::fromExr(const std::string& conditional, c
                                                const std::string& aliasProbability, const std::string& aliasIndex) {
   EnvironmentSampler s;
   int rows = 0, cols = 0, r2 = 0, c2 = 0;
-  s.conditional_ = readExr<float>(conditional, OIIO::TypeDesc::FLOAT, rows, cols);
-  s.marginal_ = readExr<float>(marginal, OIIO::TypeDesc::FLOAT, r2, c2);
+  s.conditional_ = readChannel<float>(conditional, rows, cols);
+  s.marginal_ = readChannel<float>(marginal, r2, c2);
   s.h_ = rows;
   s.w_ = cols - 1;
   if (!aliasProbability.empty()) {
-    s.alias_probability_ = readExr<float>(aliasProbability, OIIO::TypeDesc::FLOAT, r2, c2);
-    s.alias_index_ = readExr<uint32_t>(aliasIndex, OIIO::TypeDesc::UINT32, r2, c2);
+    s.alias_probability_ = readChannel<float>(aliasProbability, r2, c2);
+    s.alias_index_ = readChannel<uint32_t>(aliasIndex, r2, c2);
   }
   s.check(conditional);
   return s;

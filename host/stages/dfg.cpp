@@ -1,13 +1,14 @@
 #include "stages/dfg.h"
 
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 
+#include "io/exr_codec.h"
 #include "io/image_encoder.h"
+#include "io/png_codec.h"
 #include "core/conventions.h"
 #include "core/stopwatch.h"
 
@@ -78,13 +79,9 @@ DfgLut bakeDfgLut(ClRuntime& cl, int size, bool multiscatter, int samples, DfgSa
 
 void writeDfgExr(const std::string& path, const DfgLut& lut) {
   checkLut(path, lut);
-  OIIO::ImageSpec spec(lut.size, lut.size, 2, OIIO::TypeDesc::FLOAT);
-  spec.channelnames = {"R", "G"};
-  spec.attribute("compression", "zip");
-  spec.attribute("oiio:ColorSpace", "Linear");
-  spec.attribute("Software", "envbake");
-  spec.attribute("DateTime", "");  // no capture date: a re-bake is byte-identical
-  writeImageFile(path, "openexr", spec, OIIO::TypeDesc::FLOAT, lut.rg.data());
+  ExrImageView v;
+  v.width = v.height = lut.size, v.names = {"R", "G"}, v.sample = ExrSample::Float, v.data = lut.rg.data();
+  writeImageFile(path, encodeExr(path, v));
 }
 
 void writeDfgPng16(const std::string& path, const DfgLut& lut) {
@@ -94,12 +91,9 @@ void writeDfgPng16(const std::string& path, const DfgLut& lut) {
   for (size_t t = 0; t < texels; ++t)
     for (int ch = 0; ch < 2; ++ch)
       rgb[3 * t + ch] = uint16_t(std::lround(std::clamp(double(lut.rg[2 * t + ch]), 0.0, 1.0) * 65535.0));
-  OIIO::ImageSpec spec(lut.size, lut.size, 3, OIIO::TypeDesc::UINT16);
-  // The values are data, not colours: no colour space is named, so the file has no gAMA, sRGB or iCCP chunk that a
-  // loader (a browser decoding a texture) could act on.
-  spec.attribute("Software", "envbake");
-  spec.attribute("DateTime", "");  // no capture date: a re-bake is byte-identical
-  writeImageFile(path, "png", spec, OIIO::TypeDesc::UINT16, rgb.data());
+  // The values are data, not colours: the file has no gAMA, sRGB or iCCP chunk that a loader (a browser decoding
+  // a texture) could act on.
+  writeImageFile(path, encodePng(path, lut.size, lut.size, 3, 16, rgb.data()));
 }
 
 }  // namespace envbake

@@ -157,7 +157,7 @@ ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
     if (fi < 0) throw std::runtime_error(path + ": face '" + face + "' is not one of +X .. -Z");
     std::vector<float> rgb(size_t(n) * n * 3);
     if (g.format == ImageFormat::Png) {
-      const ImagePixels p = readImagePixels(path, OIIO::TypeDesc::UINT8);
+      const ImagePixels p = readImagePixels(path, SampleRead::U8);
       if (p.width != n || p.height != n || p.channels != 4)
         throw std::runtime_error(path + ": expected " + std::to_string(n) + "x" + std::to_string(n) + " RGBA");
       r.preset = ldrCustomPreset(e.ldr_encoding, e.range, e.gamma);
@@ -492,7 +492,7 @@ void checkAliasTable(Context& cx, const std::map<std::string, std::string>& path
   check.product = "cdf", check.files = paths.at("alias_probability") + " + alias_index", check.measure = "max rel";
   record(cx, check, [&](VerifyCheck& c) {
     const ImagePixels pr = readImagePixels((cx.dir / paths.at("alias_probability")).string());
-    const ImagePixels ix = readImagePixels((cx.dir / paths.at("alias_index")).string(), OIIO::TypeDesc::UINT32);
+    const ImagePixels ix = readImagePixels((cx.dir / paths.at("alias_index")).string(), SampleRead::U32);
     const size_t N = ref.probability.size();
     if (pr.f.size() != N || ix.u32.size() != N) throw std::runtime_error("alias tables are not " + std::to_string(N) + " texels");
     // Texel k is drawn with probability (keep_k + sum over j aliased to k of (1 - keep_j)) / N.
