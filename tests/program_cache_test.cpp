@@ -101,3 +101,27 @@ TEST(ProgramCache, OffOrUnwritableCostsNothingButTime) {
   EXPECT_EQ(runTwice(), (std::vector<float>{2, 4, 6}));
   EXPECT_EQ(runTwice(), (std::vector<float>{2, 4, 6}));
 }
+
+// The DFG table, which depends only on its settings and the device, is kept at its first making and read back by
+// the next run, byte for byte (host/products/dfg_product.cpp).
+TEST(ProgramCache, TheDfgTableOfAnEarlierRunIsReadBack) {
+  const fs::path dir = test::scratchFolder("program_cache_dfg");
+  std::ofstream(dir / "job.yaml") << "output_dir: .\njobs:\n  - name: d\n    input: {procedural: sky, width: 32}\n"
+                                     "    specular: false\n    irradiance: false\n    dfg: {size: 32}\n";
+  auto bake = [&](const char* name) {
+    const std::string cmd = "ENVBAKE_CACHE_DIR=" + (dir / "cache").string() + " " + ENVBAKE_EXE + " bake -q --force " +
+                            (dir / "job.yaml").string() + " > /dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << name;
+    std::ifstream m(dir / "d" / "manifest.json");
+    const std::string text((std::istreambuf_iterator<char>(m)), std::istreambuf_iterator<char>());
+    std::ifstream exr(dir / "d" / "dfg" / "dfg.exr", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(exr)), std::istreambuf_iterator<char>());
+    return std::pair{text.find("\"from_cache\": true") != std::string::npos, bytes};
+  };
+  const auto [firstCached, first] = bake("first");
+  const auto [secondCached, second] = bake("second");
+  EXPECT_FALSE(firstCached);
+  EXPECT_TRUE(secondCached);
+  EXPECT_FALSE(first.empty());
+  EXPECT_EQ(first, second);
+}

@@ -198,6 +198,14 @@ std::string ClRuntime::programCacheKey(const std::string& text, const char* opti
   return sha256Bytes(what.data(), what.size());
 }
 
+std::string ClRuntime::resultCacheKey(const std::string& file, const std::string& settings) const {
+  const auto& sources = embeddedKernelSources();
+  std::string text = "result of kernels/" + file + ": " + settings + "\n";
+  for (const std::string& f : {std::string("conventions.cl"), file})
+    if (auto it = sources.find(f); it != sources.end()) text += it->second;
+  return programCacheKey(text, "");
+}
+
 std::optional<cl::Program> ClRuntime::cachedProgram(const std::string& key, const char* options) {
   const std::string binary = readCachedProgram(key);
   if (binary.empty()) return std::nullopt;

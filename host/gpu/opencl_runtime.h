@@ -61,6 +61,11 @@ class ClRuntime {
   // device does one job's work at a time while other threads load, encode and write files.
   std::mutex& deviceMutex() { return device_mutex_; }
 
+  // The key under which a result of kernels/<file> on this device, made with `settings` (every input in words), is
+  // kept across runs (host/gpu/program_cache.h): it changes with the platform, device, driver, the kernel's source
+  // and the settings.
+  std::string resultCacheKey(const std::string& file, const std::string& settings) const;
+
  private:
   std::string programCacheKey(const std::string& text, const char* options) const;
   std::optional<cl::Program> cachedProgram(const std::string& key, const char* options);

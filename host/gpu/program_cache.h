@@ -10,6 +10,9 @@
 // measured on a bare cache), so a binary is stored only at the second build of the same key: the first run on a
 // machine, a user's first try, costs what it did without the cache, and leaves a marker.
 //
+// The same folder keeps kernel results that depend on nothing but their settings and the device, under
+// ClRuntime::resultCacheKey: the DFG table (host/products/dfg_product.cpp), stored at its first making.
+//
 // Folder: $ENVBAKE_CACHE_DIR, else $XDG_CACHE_HOME/envbake, else $HOME/.cache/envbake, with kernels/ below it.
 // ENVBAKE_CACHE_DIR=off switches the cache off. Reads and writes are best effort: a folder that cannot be made or
 // written costs the time saved, never the bake.

@@ -1,9 +1,11 @@
 #include "products/dfg_product.h"
 
+#include <cstring>
 #include <map>
 #include <mutex>
 
 #include "gpu/opencl_runtime.h"
+#include "gpu/program_cache.h"
 #include "products/container_files.h"
 #include "core/stopwatch.h"
 
@@ -13,12 +15,30 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-// One table per (size, multiscatter) for the whole run, made under the device lock, which also guards the cache.
+// The table an earlier run made on this device with the same settings (kernel_ms 0), else made now and kept.
+DfgLut keptOrMadeLut(ClRuntime& cl, int size, bool multiscatter) {
+  const std::string key = cl.resultCacheKey("dfg.cl", "dfg_lut size " + std::to_string(size) + " multiscatter " +
+                                                          std::to_string(multiscatter) + " samples " +
+                                                          std::to_string(kDfgSamples) + " sampling ggx-vndf");
+  DfgLut lut;
+  const std::string kept = readCachedProgram(key);
+  if (kept.size() == size_t(size) * size * 2 * sizeof(float)) {
+    lut.size = size, lut.multiscatter = multiscatter, lut.samples = kDfgSamples, lut.from_cache = true;
+    lut.rg.resize(size_t(size) * size * 2);
+    std::memcpy(lut.rg.data(), kept.data(), kept.size());
+    return lut;
+  }
+  lut = bakeDfgLut(cl, size, multiscatter);
+  writeCachedProgram(key, std::string(reinterpret_cast<const char*>(lut.rg.data()), lut.rg.size() * sizeof(float)));
+  return lut;
+}
+
+// One table per (size, multiscatter) for the whole run, made under the device lock, which also guards the map.
 DfgLut cachedLut(ClRuntime& cl, int size, bool multiscatter) {
   static std::map<std::pair<int, bool>, DfgLut> made;
   std::lock_guard lock(cl.deviceMutex());
   const auto key = std::pair{size, multiscatter};
-  if (!made.count(key)) made[key] = bakeDfgLut(cl, size, multiscatter);
+  if (!made.count(key)) made[key] = keptOrMadeLut(cl, size, multiscatter);
   return made[key];
 }
 
@@ -42,7 +62,8 @@ json sectionJson(const DfgLut& lut) {
                      {"error_target", 1e-3},
                      {"basis", "measured against a double-precision quadrature on 16x16 and 32x32 tables "
                                "(tests/dfg_test.cpp)"}}},
-          {"kernel_ms", lut.kernel_ms}};
+          {"kernel_ms", lut.kernel_ms},
+          {"from_cache", lut.from_cache}};
 }
 
 }  // namespace

@@ -36,6 +36,7 @@ struct DfgLut {
   std::vector<float> rg;  // size * size * 2, row-major, row 0 = roughness 0.5 / size, column 0 = n.v 0.5 / size
   double kernel_ms = 0;   // the device work and the read-back, not the program build (but a driver's compilation
                           // on a kernel's first launch, as PoCL's, falls inside)
+  bool from_cache = false;  // read from an earlier run's result (host/gpu/program_cache.h): kernel_ms is 0
 };
 
 // Throws std::runtime_error when size is outside [1, kDfgMaxSize] or samples < 1.
