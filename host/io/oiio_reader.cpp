@@ -22,7 +22,8 @@ std::vector<fs::path> modulePlaces() {
     places.push_back(exe.parent_path() / kOiioModuleFile);
     places.push_back(exe.parent_path() / ENVBAKE_OIIO_MODULE_FROM_BIN / kOiioModuleFile);
   }
-  places.push_back(fs::path(ENVBAKE_OIIO_MODULE_BUILD_DIR) / kOiioModuleFile);
+  const fs::path built = fs::path(ENVBAKE_OIIO_MODULE_BUILD_DIR) / kOiioModuleFile;
+  if (places.empty() || places.front().lexically_normal() != built.lexically_normal()) places.push_back(built);
   return places;
 }
 
