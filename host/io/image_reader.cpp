@@ -1,5 +1,6 @@
 #include "io/image_reader.h"
 
+#include <fstream>
 #include <stdexcept>
 
 #include "io/exr_codec.h"
@@ -48,14 +49,15 @@ ImagePixels fromPng(const std::string& path, const std::string& bytes, SampleRea
 
 ImagePixels readImagePixels(const std::string& path, SampleRead type) {
   if (const std::string why = unreadableReason(path); !why.empty()) throw std::runtime_error(path + ": cannot read: " + why);
+  unsigned char head[8] = {};
+  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(head), sizeof head);
+  if (isExr(head, sizeof head)) return fromExr(path, type);  // OpenEXR reads the file itself
   const std::string bytes = readFileBytes(path);
-  const auto* head = reinterpret_cast<const unsigned char*>(bytes.data());
-  if (isExr(head, bytes.size())) return fromExr(path, type);
-  if (isPng(head, bytes.size())) return fromPng(path, bytes, type);
-  if (!isRadianceHdr(head, bytes.size()))
+  if (isPng(head, sizeof head)) return fromPng(path, bytes, type);
+  if (!isRadianceHdr(head, sizeof head))
     throw std::runtime_error(path + ": cannot read: not an OpenEXR, PNG or Radiance file");
   if (type != SampleRead::Float) wrongType(path, "Radiance", "floating-point");
-  RadianceImage h = decodeRadianceHdr(path, head, bytes.size());
+  RadianceImage h = decodeRadianceHdr(path, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
   ImagePixels p;
   p.width = h.width, p.height = h.height, p.channels = 3;
   p.f = std::move(h.rgb);
