@@ -274,6 +274,14 @@ inline void fis_texel(global const float4* pyr, global const int* offsets, int l
 
 // Each lane's bilinear read position on pyramid level lv (face size nb >> lv: the pyramid halves down to 1): the
 // first of its four texels within the level, and the blend weights.
+// log2(m) for the major-axis coordinate m of a unit direction, 1/sqrt(3) <= m <= 1: a degree-5 polynomial fitted on
+// [0.57, 1] (Chebyshev, within 9e-6 of log2 there, an lod error below 1.4e-5). PoCL runs native_log2 on float16
+// through its full-precision log2 (3.8% of a bake's samples under perf).
+inline float16 lane_log2_major(float16 m) {
+  const float16 x = clamp(m, 0.57f, 1.0f);
+  return -3.69482663f + x * (9.4883001f + x * (-12.39091291f + x * (10.71094078f + x * (-5.1715227f + x * 1.0580283f))));
+}
+
 inline void lane_texel(float16 a, float16 b, int16 f, int16 lv, int nb, int* at, float* fx, float* fy, int* stride) {
   const int16 np = (int16)(nb) >> lv;
   const float16 npf = convert_float16(np);
@@ -313,7 +321,7 @@ inline float4 fis_draws_lanes(global const float4* pyr, global const int* offset
     const float16 a = ua / m, b = ub / m;
     const int16 f = select(select(select((int16)(5), (int16)(4), dz > 0.0f), select((int16)(3), (int16)(2), dy > 0.0f), on_y),
                            select((int16)(1), (int16)(0), dx > 0.0f), on_x);
-    const float16 lod = clamp(vload16(0, table + 3 * count + t) + lod_offset - 1.5f * native_log2(m), 0.0f, top);
+    const float16 lod = clamp(vload16(0, table + 3 * count + t) + lod_offset - 1.5f * lane_log2_major(m), 0.0f, top);
     const int16 l0 = min(convert_int16(lod), (int16)(second)), l1 = min(l0 + 1, (int16)(levels - 1));
     int lv[16], i0[16], s0[16], i1[16], s1[16];
     float fx0[16], fy0[16], fx1[16], fy1[16], fl[16], wt[16];
