@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 
 namespace envbake {
@@ -35,6 +36,12 @@ std::string unreadableReason(const std::string& path) {
   const int fd = openForReading(path, reason);
   if (fd >= 0) ::close(fd);
   return reason;
+}
+
+std::array<unsigned char, 8> fileHead(const std::string& path) {
+  std::array<unsigned char, 8> head{};
+  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(head.data()), head.size());
+  return head;
 }
 
 std::string readFileBytes(const std::string& path) {

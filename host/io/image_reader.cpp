@@ -1,6 +1,5 @@
 #include "io/image_reader.h"
 
-#include <fstream>
 #include <stdexcept>
 
 #include "io/exr_codec.h"
@@ -49,12 +48,11 @@ ImagePixels fromPng(const std::string& path, const std::string& bytes, SampleRea
 
 ImagePixels readImagePixels(const std::string& path, SampleRead type) {
   if (const std::string why = unreadableReason(path); !why.empty()) throw std::runtime_error(path + ": cannot read: " + why);
-  unsigned char head[8] = {};
-  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(head), sizeof head);
-  if (isExr(head, sizeof head)) return fromExr(path, type);  // OpenEXR reads the file itself
+  const auto head = fileHead(path);
+  if (isExr(head.data(), head.size())) return fromExr(path, type);  // OpenEXR reads the file itself
   const std::string bytes = readFileBytes(path);
-  if (isPng(head, sizeof head)) return fromPng(path, bytes, type);
-  if (!isRadianceHdr(head, sizeof head))
+  if (isPng(head.data(), head.size())) return fromPng(path, bytes, type);
+  if (!isRadianceHdr(head.data(), head.size()))
     throw std::runtime_error(path + ": cannot read: not an OpenEXR, PNG or Radiance file");
   if (type != SampleRead::Float) wrongType(path, "Radiance", "floating-point");
   RadianceImage h = decodeRadianceHdr(path, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());

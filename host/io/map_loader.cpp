@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
 
@@ -137,11 +136,10 @@ RawImage readOiioMap(const std::string& path) {
 // The format by the file's first bytes: OpenEXR, Radiance and PNG by envbake's readers, the rest by OpenImageIO.
 // A Radiance file in a form envbake's reader does not take (another row order, XYZE) goes to OpenImageIO too.
 RawImage readByFormat(const std::string& path) {
-  unsigned char head[8] = {};
-  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(head), sizeof head);
-  if (isExr(head, sizeof head)) return readExrMap(path);
-  const bool png = isPng(head, sizeof head);
-  if (!png && !isRadianceHdr(head, sizeof head)) return readOiioMap(path);
+  const auto head = fileHead(path);
+  if (isExr(head.data(), head.size())) return readExrMap(path);
+  const bool png = isPng(head.data(), head.size());
+  if (!png && !isRadianceHdr(head.data(), head.size())) return readOiioMap(path);
   const std::string bytes = readFileBytes(path);
   if (png) return readPngMap(path, bytes);
   try {

@@ -19,7 +19,8 @@ namespace {
 DfgLut keptOrMadeLut(ClRuntime& cl, int size, bool multiscatter) {
   const std::string key = cl.resultCacheKey("dfg.cl", "dfg_lut size " + std::to_string(size) + " multiscatter " +
                                                           std::to_string(multiscatter) + " samples " +
-                                                          std::to_string(kDfgSamples) + " sampling ggx-vndf");
+                                                          std::to_string(kDfgSamples) + " sampling " +
+                                                          dfgSamplingName(DfgSampling::VisibleNormals));
   DfgLut lut;
   const std::string kept = readCachedProgram(key);
   if (kept.size() == size_t(size) * size * 2 * sizeof(float)) {
