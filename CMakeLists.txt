@@ -19,6 +19,9 @@ if(_oiio_inc)
 endif()
 find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
+# Debian's libdeflate-dev: the PNG writer's deflate (host/io/png_encoder.cpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # Debian's libstb-dev (stb_image / stb_image_write, for Radiance .hdr): headers as <stb/stb_image.h>, libstb.so.
 find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
@@ -61,7 +64,7 @@ target_compile_definitions(envbake_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
   ENVBAKE_VERSION="${PROJECT_VERSION}")
 target_include_directories(envbake_core PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(envbake_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG ${STB_LIBRARY} ${CMAKE_DL_LIBS}
+target_link_libraries(envbake_core PUBLIC OpenCL::OpenCL OpenEXR::OpenEXR PNG::PNG PkgConfig::LIBDEFLATE ${STB_LIBRARY} ${CMAKE_DL_LIBS}
   yaml-cpp nlohmann_json::nlohmann_json glm::glm zstd::libzstd_shared OpenSSL::Crypto Threads::Threads)
 
 # OpenImageIO reads the input formats envbake's own readers do not (TIFF, JPEG, ...). It lives in a module that

@@ -14,3 +14,7 @@ target_link_libraries(envbake_specular_sweep PRIVATE envbake_tools)
 # BC6H: the device encoder's error per specular level, and the decoder's dump for bench/bc6h-vs-bcdec.
 add_executable(envbake_bc6h_quality bc6h_quality.cpp)
 target_link_libraries(envbake_bc6h_quality PRIVATE envbake_tools)
+
+# The soft-box studio map (host/tools/studio_map.h) as a file, for bench/vs-cmgen and the sweeps.
+add_executable(envbake_make_studio make_studio_map.cpp)
+target_link_libraries(envbake_make_studio PRIVATE envbake_tools)

@@ -7,7 +7,10 @@
 #include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
 
+#include <zlib.h>
+
 #include <cmath>
+#include <set>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -40,6 +43,31 @@ std::vector<std::string> pngChunks(const std::vector<unsigned char>& b) {
     at += 12 + length;
   }
   return types;
+}
+
+uint32_t be32(const unsigned char* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
+
+// CRC-32 as ISO/IEC 15948 Annex D states it (polynomial 0xedb88320, bit by bit), over a chunk's type and data.
+uint32_t specCrc(const unsigned char* p, size_t n) {
+  uint32_t c = 0xffffffffu;
+  for (size_t i = 0; i < n; ++i) {
+    c ^= p[i];
+    for (int k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+  }
+  return c ^ 0xffffffffu;
+}
+
+// Every chunk's CRC checks out; the IDAT data, concatenated.
+std::vector<unsigned char> checkedIdat(const std::vector<unsigned char>& b) {
+  std::vector<unsigned char> idat;
+  for (size_t at = 8; at + 12 <= b.size();) {
+    const size_t length = be32(&b[at]);
+    EXPECT_EQ(be32(&b[at + 8 + length]), specCrc(&b[at + 4], length + 4)) << "chunk at byte " << at;
+    if (std::string(reinterpret_cast<const char*>(&b[at + 4]), 4) == "IDAT")
+      idat.insert(idat.end(), b.begin() + long(at + 8), b.begin() + long(at + 8 + length));
+    at += 12 + length;
+  }
+  return idat;
 }
 
 template <class T>
@@ -84,6 +112,44 @@ TEST(PngCodec, EightBitRgbaIsStoredByteForByteWithoutColourChunks) {
   EXPECT_EQ(back.channels, 4);
   EXPECT_EQ(back.bytes, rgba);
   EXPECT_EQ(readImagePixels(path, SampleRead::U8).bytes, rgba);
+}
+
+// The writer's own filters and deflate (host/io/png_encoder.cpp): every chunk's CRC against the specification's,
+// the rows inflated by zlib (another deflate implementation) carry valid filter types, several of them on an image
+// of mixed content, and 1 to 4 channels at 8 and 16 bits read back by OpenImageIO sample for sample.
+TEST(PngCodec, FilteredRowsAndChunksFollowTheSpecificationAtEveryLayout) {
+  const int w = 33, h = 17;
+  for (int channels = 1; channels <= 4; ++channels)
+    for (int depth : {8, 16}) {
+      const size_t n = size_t(w) * h * channels;
+      std::vector<uint16_t> words(n);
+      std::vector<uint8_t> bytes(n);
+      for (size_t i = 0; i < n; ++i) {
+        const size_t y = i / (size_t(w) * channels), x = i % (size_t(w) * channels);
+        // rows of noise, of ramps, of flat runs: each favours another filter
+        const uint32_t v = y % 3 == 0 ? uint32_t(i * 2654435761u >> 7) : y % 3 == 1 ? uint32_t(x * 517 + y) : uint32_t(y * 4099);
+        words[i] = uint16_t(v);
+        bytes[i] = uint8_t(v);
+      }
+      const void* samples = depth == 8 ? static_cast<const void*>(bytes.data()) : words.data();
+      const std::vector<unsigned char> png = encodePng("t.png", w, h, channels, depth, samples);
+      const std::vector<unsigned char> idat = checkedIdat(png);
+      const size_t stride = size_t(w) * channels * depth / 8 + 1;
+      std::vector<unsigned char> rows(stride * h);
+      uLongf size = rows.size();
+      ASSERT_EQ(uncompress(rows.data(), &size, idat.data(), idat.size()), Z_OK);
+      ASSERT_EQ(size, rows.size());
+      std::set<int> filters;
+      for (int y = 0; y < h; ++y) {
+        EXPECT_LE(rows[size_t(y) * stride], 4);
+        filters.insert(rows[size_t(y) * stride]);
+      }
+      EXPECT_GE(filters.size(), 2u) << channels << " channels, " << depth << " bits";
+      const std::string path = tempPath("envbake_codec_layout.png");
+      writeBytes(path, png);
+      if (depth == 8) EXPECT_EQ(oiioRead<uint8_t>(path, OIIO::TypeDesc::UINT8), bytes) << channels;
+      else EXPECT_EQ(oiioRead<uint16_t>(path, OIIO::TypeDesc::UINT16), words) << channels;
+    }
 }
 
 TEST(PngCodec, SixteenBitSamplesKeepEveryBit) {

@@ -12,6 +12,7 @@
 #include "reference/specular.h"
 #include "stages/specular.h"
 #include "test_support.h"
+#include "tools/studio_map.h"
 
 using namespace envbake;
 using namespace envbake::test;
@@ -154,6 +155,38 @@ TEST(Specular, FullResolutionSunMapSubset) {
                 k, lv.cube.size, envbake::name(lv.plan.method), 100 * e.rel_rmse, 100 * e.max_rel_error, ids.size());
     EXPECT_LE(e.rel_rmse, 0.02) << k;
     EXPECT_LE(e.max_rel_error, 0.10) << k;
+  }
+}
+
+// Issue 16's hard case: a studio whose soft boxes, 5 to 15 times the mean over about 5% of the sphere, sit under the
+// bright-texel threshold, so the remainder keeps their contrast. Level 1 must meet the accuracy targets (relRMSE
+// within 1%, no texel more than 5% off) with hundreds of draws, not thousands, and the rule's estimate must bound
+// the error it measures at every level.
+TEST(Specular, SoftBoxStudioWithoutThousandsOfDraws) {
+  const EquirectImage img = makeStudioMap(1024);
+  const StudioMapStats st = studioMapStats(img);
+  EXPECT_GT(st.sphere_share_over_5x_mean, 0.04);
+  EXPECT_LT(st.max_over_mean, brightThresholdOverMean());
+  const SpecularChain chain = bakeSpecularChain(runtime(), img, 256, {});
+  ASSERT_EQ(chain.levels.size(), 6u);
+  expectFinite(chain, "studio");
+  EXPECT_EQ(chain.bright.texels, 0u);
+  const LevelPlan& one = chain.levels[1].plan;
+  EXPECT_TRUE(one.method == LevelMethod::Quadrature || one.samples <= 512) << one.why;
+  const reference::SourceTexels src = reference::sourceTexels(img);
+  for (size_t k = 1; k < chain.levels.size(); ++k) {
+    const SpecularLevel& lv = chain.levels[k];
+    const auto ids = reference::texelSubset(lv.cube.size, 300, 8);
+    const auto truth = reference::prefilteredTexels(src, lv.cube.size, lv.plan.alpha, ids);
+    const reference::TexelErrors e = reference::compareTexels(lv.cube, ids, truth);
+    std::printf("[ measured ] studio level %zu n %d %s (%d): relRMSE %.3f%% (estimate %.3f%%), worst %.2f%% over %zu "
+                "texels, %.0f ms\n",
+                k, lv.cube.size, envbake::name(lv.plan.method),
+                lv.plan.method == LevelMethod::Fis ? lv.plan.samples : lv.plan.quadrature_face_size, 100 * e.rel_rmse,
+                100 * lv.plan.estimated_error, 100 * e.max_rel_error, ids.size(), lv.kernel_ms);
+    EXPECT_LE(e.rel_rmse, 0.01) << k;
+    EXPECT_LE(e.rel_rmse, lv.plan.estimated_error) << k;
+    EXPECT_LE(e.max_rel_error, 0.05) << k;
   }
 }
 

@@ -28,10 +28,25 @@ void checkPreset(const LdrPreset& p) {
     throw std::runtime_error("LDR preset '" + p.name + "': m_floor must lie in [0, 1], not " + num(p.m_floor));
 }
 
+// The preset's gamma as two tables of its 256 byte values, so that no texel pays for a pow: decode[C] = (C / 255)^gamma,
+// and up[k] = ((k - 0.5) / 255)^gamma, the linear value from which the byte k (rounded to nearest, halves up, as
+// lround) encodes a v in [0, 1]. The byte of v is then the count of up[1..255] at or below it: the same byte as
+// lround(255 v^(1 / gamma)) but where v lies within rounding of a half step.
+struct GammaTables {
+  double decode[256], up[256];
+  explicit GammaTables(double gamma) {
+    for (int k = 0; k < 256; ++k) {
+      decode[k] = gamma == 1.0 ? k / 255.0 : std::pow(k / 255.0, gamma);
+      up[k] = k == 0 ? 0.0 : std::pow((k - 0.5) / 255.0, gamma);
+    }
+  }
+  uint8_t encode(double v) const { return uint8_t(std::upper_bound(up + 1, up + 256, v) - (up + 1)); }
+};
+
 // One texel, both ways. Encoding in double; the decode is the formula of the header.
-void encodeTexel(const LdrPreset& p, const double lin[3], uint8_t out[4]) {
-  const double invG = 1.0 / p.gamma;
+void encodeTexel(const LdrPreset& p, const GammaTables& g, const double lin[3], uint8_t out[4]) {
   if (p.encoding == LdrEncoding::Rgbm) {
+    const double invG = 1.0 / p.gamma;
     double v[3];
     for (int c = 0; c < 3; ++c) v[c] = p.gamma == 1.0 ? lin[c] : std::pow(lin[c], invG);
     const double m = std::max({v[0], v[1], v[2]}) / p.range;
@@ -45,21 +60,20 @@ void encodeTexel(const LdrPreset& p, const double lin[3], uint8_t out[4]) {
     const double d = std::clamp(std::floor(std::min(q, 255.0)), 1.0, 255.0);
     for (int c = 0; c < 3; ++c) {
       const double v = std::min(lin[c] * d / p.range, 1.0);
-      out[c] = toByte((p.gamma == 1.0 ? v : std::pow(v, invG)) * 255.0);
+      out[c] = p.gamma == 1.0 ? toByte(v * 255.0) : g.encode(v);
     }
     out[3] = uint8_t(d);
   }
 }
 
-void decodeTexel(const LdrPreset& p, const uint8_t in[4], double lin[3]) {
+void decodeTexel(const LdrPreset& p, const GammaTables& g, const uint8_t in[4], double lin[3]) {
   const double a = in[3];
   for (int c = 0; c < 3; ++c) {
-    const double C = in[c] / 255.0;
     if (p.encoding == LdrEncoding::Rgbm) {
-      const double v = C * (a / 255.0) * p.range;
+      const double v = in[c] / 255.0 * (a / 255.0) * p.range;
       lin[c] = p.gamma == 1.0 ? v : std::pow(v, p.gamma);
     } else {
-      lin[c] = a == 0 ? 0.0 : (p.gamma == 1.0 ? C : std::pow(C, p.gamma)) * p.range / a;
+      lin[c] = a == 0 ? 0.0 : g.decode[in[c]] * p.range / a;
     }
   }
 }
@@ -134,6 +148,7 @@ LdrEncoded encodeLdr(const float* rgb, size_t texels, const LdrPreset& p) {
   LdrEncoded e;
   e.rgba.resize(texels * 4);
   const double floor = ldrPrecisionFloor(p);
+  const GammaTables g(p.gamma);
   double totalY = 0, lostY = 0;
   for (size_t t = 0; t < texels; ++t) {
     double lin[3], dec[3];
@@ -144,8 +159,8 @@ LdrEncoded encodeLdr(const float* rgb, size_t texels, const LdrPreset& p) {
                                  num(lin[c]) + " (expects finite values >= 0)");
     }
     uint8_t* q = &e.rgba[t * 4];
-    encodeTexel(p, lin, q);
-    decodeTexel(p, q, dec);
+    encodeTexel(p, g, lin, q);
+    decodeTexel(p, g, q, dec);
     const double l = std::max({lin[0], lin[1], lin[2]});
     const double yIn = luminance(lin[0], lin[1], lin[2]);
     totalY += yIn;
@@ -170,9 +185,10 @@ LdrEncoded encodeLdr(const float* rgb, size_t texels, const LdrPreset& p) {
 
 void decodeLdr(const uint8_t* rgba, size_t texels, const LdrPreset& p, float* rgbOut) {
   checkPreset(p);
+  const GammaTables g(p.gamma);
   for (size_t t = 0; t < texels; ++t) {
     double lin[3];
-    decodeTexel(p, rgba + t * 4, lin);
+    decodeTexel(p, g, rgba + t * 4, lin);
     for (int c = 0; c < 3; ++c) rgbOut[t * 3 + c] = float(lin[c]);
   }
 }

@@ -10,11 +10,10 @@ namespace envbake {
 namespace {
 
 // libpng reports errors through a callback that must not return: it records the message and jumps back to the
-// setjmp in encodeRows / decodeRows, whose frames hold nothing that needs destroying.
+// setjmp in readHeader / decodeRows, whose frames hold nothing that needs destroying.
 struct PngState {
   std::string error;
-  std::vector<unsigned char>* out = nullptr;  // writing
-  const unsigned char* in = nullptr;          // reading
+  const unsigned char* in = nullptr;
   size_t size = 0, at = 0;
 };
 
@@ -26,40 +25,11 @@ void onError(png_structp png, png_const_charp message) {
 }
 void onWarning(png_structp, png_const_charp) {}
 
-void onWrite(png_structp png, png_bytep data, png_size_t n) {
-  std::vector<unsigned char>& out = *state(png).out;
-  out.insert(out.end(), data, data + n);
-}
-void onFlush(png_structp) {}
-
 void onRead(png_structp png, png_bytep data, png_size_t n) {
   PngState& s = state(png);
   if (n > s.size - s.at) png_error(png, "the file ends early");
   std::memcpy(data, s.in + s.at, n);
   s.at += n;
-}
-
-int colorType(int channels) {
-  static const int types[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
-                              PNG_COLOR_TYPE_RGB_ALPHA};
-  return types[channels - 1];
-}
-
-bool encodeRows(png_structp png, png_infop info, int width, int height, int channels, int bitDepth, png_bytepp rows) {
-  if (setjmp(png_jmpbuf(png))) return false;
-  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bitDepth, colorType(channels), PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, kPngCompressionLevel);
-  png_text text{};
-  text.compression = PNG_TEXT_COMPRESSION_NONE;
-  text.key = const_cast<char*>("Software");
-  text.text = const_cast<char*>("envbake");
-  png_set_text(png, info, &text, 1);
-  png_write_info(png, info);
-  if (bitDepth == 16) png_set_swap(png);  // PNG is big-endian; the samples are in host order
-  png_write_image(png, rows);
-  png_write_end(png, info);
-  return true;
 }
 
 bool readHeader(png_structp png, png_infop info, PngImage& img) {
@@ -97,31 +67,6 @@ std::vector<png_bytep> rowPointers(unsigned char* base, int height, size_t strid
 }  // namespace
 
 bool isPng(const unsigned char* data, size_t size) { return size >= 8 && png_sig_cmp(data, 0, 8) == 0; }
-
-std::vector<unsigned char> encodePng(const std::string& path, int width, int height, int channels, int bitDepth,
-                                     const void* samples) {
-  if (width <= 0 || height <= 0 || channels < 1 || channels > 4 || (bitDepth != 8 && bitDepth != 16))
-    throw std::runtime_error(path + ": cannot encode a " + std::to_string(width) + "x" + std::to_string(height) +
-                             " PNG of " + std::to_string(channels) + " channels at " + std::to_string(bitDepth) +
-                             " bits");
-  std::vector<unsigned char> bytes;
-  PngState s;
-  s.out = &bytes;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &s, onError, onWarning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!info) {
-    png_destroy_write_struct(&png, nullptr);
-    throw std::runtime_error(path + ": cannot encode: libpng is out of memory");
-  }
-  png_set_write_fn(png, nullptr, onWrite, onFlush);
-  const size_t stride = size_t(width) * channels * (bitDepth / 8);
-  std::vector<png_bytep> rows =
-      rowPointers(static_cast<unsigned char*>(const_cast<void*>(samples)), height, stride);
-  const bool ok = encodeRows(png, info, width, height, channels, bitDepth, rows.data());
-  png_destroy_write_struct(&png, &info);
-  if (!ok) throw std::runtime_error(path + ": cannot encode: " + s.error);
-  return bytes;
-}
 
 PngImage decodePng(const std::string& path, const unsigned char* data, size_t size,
                    const std::function<void(int, int)>& checkSize) {

@@ -1,4 +1,5 @@
-// PNG through libpng: encoding into memory and decoding from memory, byte for byte.
+// PNG in memory, byte for byte: decoding through libpng (png_codec.cpp), encoding by envbake's own writer, which
+// compresses with libdeflate (png_encoder.cpp says why).
 //
 // Encoding stores exactly the samples given: 8 or 16 bits, 1 to 4 channels, alpha unassociated (RGBM / RGBD's
 // alpha byte is a multiplier, not coverage), and no gAMA, sRGB or iCCP chunk, since the bytes are an encoding or
@@ -13,9 +14,9 @@
 
 namespace envbake {
 
-// zlib's level for the PNGs envbake writes: 6, zlib's default and what OpenImageIO wrote before. Level 3 took
-// 60-130 ms less over a glTF light's 36 faces but made them 13% larger (docs/performance.md, "Starting without
-// OpenImageIO").
+// The deflate level of the PNGs envbake writes: 6, zlib's default and what OpenImageIO wrote before. With zlib,
+// level 3 took 60-130 ms less over a glTF light's 36 faces but made them 13% larger (docs/performance.md, "Starting
+// without OpenImageIO"); libdeflate's level 6 is faster than zlib's level 3.
 constexpr int kPngCompressionLevel = 6;
 
 struct PngImage {
