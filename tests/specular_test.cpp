@@ -69,6 +69,15 @@ void checkAgainstReference(const std::string& name, int factor, int cube, const 
   }
 }
 
+// Level lv against the reference on a subset of about `count` of its texels (every texel of faces up to 8, edges and
+// corners included); compared: how many.
+reference::TexelErrors subsetErrors(const SpecularLevel& lv, const reference::SourceTexels& src, size_t count,
+                                    size_t& compared) {
+  const auto ids = reference::texelSubset(lv.cube.size, count, 8);
+  compared = ids.size();
+  return reference::compareTexels(lv.cube, ids, reference::prefilteredTexels(src, lv.cube.size, lv.plan.alpha, ids));
+}
+
 }  // namespace
 
 TEST(Specular, FurnaceEveryLevelEveryMethod) {
@@ -148,11 +157,10 @@ TEST(Specular, FullResolutionSunMapSubset) {
   const reference::SourceTexels src = reference::sourceTexels(img);
   for (size_t k = 1; k < chain.levels.size(); ++k) {
     const SpecularLevel& lv = chain.levels[k];
-    const auto ids = reference::texelSubset(lv.cube.size, 400, 8);
-    const auto truth = reference::prefilteredTexels(src, lv.cube.size, lv.plan.alpha, ids);
-    const reference::TexelErrors e = reference::compareTexels(lv.cube, ids, truth);
+    size_t compared = 0;
+    const reference::TexelErrors e = subsetErrors(lv, src, 400, compared);
     std::printf("[ measured ] full-resolution sun map level %zu n %d %s: relRMSE %.3f%%, worst %.2f%% over %zu texels\n",
-                k, lv.cube.size, envbake::name(lv.plan.method), 100 * e.rel_rmse, 100 * e.max_rel_error, ids.size());
+                k, lv.cube.size, envbake::name(lv.plan.method), 100 * e.rel_rmse, 100 * e.max_rel_error, compared);
     EXPECT_LE(e.rel_rmse, 0.02) << k;
     EXPECT_LE(e.max_rel_error, 0.10) << k;
   }
@@ -176,14 +184,13 @@ TEST(Specular, SoftBoxStudioWithoutThousandsOfDraws) {
   const reference::SourceTexels src = reference::sourceTexels(img);
   for (size_t k = 1; k < chain.levels.size(); ++k) {
     const SpecularLevel& lv = chain.levels[k];
-    const auto ids = reference::texelSubset(lv.cube.size, 300, 8);
-    const auto truth = reference::prefilteredTexels(src, lv.cube.size, lv.plan.alpha, ids);
-    const reference::TexelErrors e = reference::compareTexels(lv.cube, ids, truth);
+    size_t compared = 0;
+    const reference::TexelErrors e = subsetErrors(lv, src, 300, compared);
     std::printf("[ measured ] studio level %zu n %d %s (%d): relRMSE %.3f%% (estimate %.3f%%), worst %.2f%% over %zu "
                 "texels, %.0f ms\n",
                 k, lv.cube.size, envbake::name(lv.plan.method),
                 lv.plan.method == LevelMethod::Fis ? lv.plan.samples : lv.plan.quadrature_face_size, 100 * e.rel_rmse,
-                100 * lv.plan.estimated_error, 100 * e.max_rel_error, ids.size(), lv.kernel_ms);
+                100 * lv.plan.estimated_error, 100 * e.max_rel_error, compared, lv.kernel_ms);
     EXPECT_LE(e.rel_rmse, 0.01) << k;
     EXPECT_LE(e.rel_rmse, lv.plan.estimated_error) << k;
     EXPECT_LE(e.max_rel_error, 0.05) << k;
