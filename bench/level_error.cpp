@@ -210,11 +210,12 @@ struct Reference {
 };
 
 struct Err {
-  double relRmse = NAN;
+  double relRmse = NAN, worst = NAN;  // worst: the worst texel's error, relative to max(Y, 1% of the mean)
   size_t compared = 0, excluded = 0;
 };
 
-// The relRMSE of host/core/luminance_error.h over the texels whose baked value is finite (the others are counted).
+// The relRMSE and worst texel of host/core/luminance_error.h over the texels whose baked value is finite (the others
+// are counted).
 Err levelError(const ToolLevel& t, const std::vector<TexelId>& texels, const std::vector<std::array<double, 3>>& ref) {
   std::vector<double> yb, yt;
   Err e;
@@ -228,7 +229,11 @@ Err levelError(const ToolLevel& t, const std::vector<TexelId>& texels, const std
     yt.push_back(luminance(ref[k][0], ref[k][1], ref[k][2]));
   }
   e.compared = yb.size();
-  if (e.compared) e.relRmse = luminanceError(yb, yt).rel_rmse;
+  if (e.compared) {
+    const LuminanceError le = luminanceError(yb, yt);
+    e.relRmse = le.rel_rmse;
+    e.worst = le.max_rel_error;
+  }
   return e;
 }
 
@@ -365,8 +370,8 @@ int cmdErrors(const std::string& mapPath, const std::optional<fs::path>& manifes
     double secs = 0;
     const auto& r = ref.get(t.n, t.alpha, y, secs);
     const Err e = levelError(t, texels, r);
-    std::printf("level\t%s\t%d\t%d\t%.6g\t%.6g\t%zu\t%zu\t%s\t%.2f\n", tool, t.level, t.n, t.alpha, e.relRmse,
-                e.compared, t.nonfinite(), t.alpha == 0 ? "box" : "ggx", secs);
+    std::printf("level\t%s\t%d\t%d\t%.6g\t%.6g\t%zu\t%zu\t%s\t%.2f\t%.6g\n", tool, t.level, t.n, t.alpha, e.relRmse,
+                e.compared, t.nonfinite(), t.alpha == 0 ? "box" : "ggx", secs, e.worst);
     std::fflush(stdout);
   };
   for (const auto& t : eb) run("envbake", t, yaw);

@@ -17,7 +17,8 @@
 // the chords that stand for arcs of parallels stay short; texels flagged in `fine` (the bright ones, whose
 // misplaced area costs most radiance) as rb x rb = (rd q)^2 cells. Only cells inside a cap around the cube
 // texel are visited (the cap holds the texel's four corners and so the whole texel, which is geodesically
-// convex). Cell edges come from tables built on the host: no transcendental function in the inner loop.
+// convex). Cell edges come from tables built on the host: no transcendental function in the inner loop, and the
+// cap's own bounds through kernels/inverse_trig.cl.
 //
 // keep is the fraction of each source texel kept in the remainder (host/stages/bright_texels.h); the remainder,
 // src * keep, is integrated alongside into dst_rem with the same clipped areas.
@@ -33,7 +34,7 @@ inline int clip_axis(float2* p, int count, int axis, float edge, float sign) {
   float2 out[10];
   int k = 0;
   for (int i = 0; i < count; ++i) {
-    float2 a = p[i], b = p[(i + 1) % count];
+    float2 a = p[i], b = p[i + 1 < count ? i + 1 : 0];  // no integer division: it costs more than the clip
     float da = sign * ((axis == 0 ? a.x : a.y) - edge), db = sign * ((axis == 0 ? b.x : b.y) - edge);
     if (da >= 0.0f) out[k++] = a;
     if ((da >= 0.0f) != (db >= 0.0f)) out[k++] = a + (b - a) * (da / (da - db));
@@ -62,6 +63,9 @@ inline float weighted_area(const float2* p, int count) {
   return 0.5f * fabs(a) * rsqrt(r2) / r2;
 }
 
+// x / |x| through rsqrt: the cap's bounds need no more (PoCL's normalize guards against overflow at a cost).
+inline float3 unit(float3 x) { return x * rsqrt(dot(x, x)); }
+
 kernel void resample_footprint(global const float* src, global const float* keep, global const uchar* fine, int w, int h, int rd, int q,
                                global const float* col_cos, global const float* col_sin, global const float* row_cos,
                                global const float* row_sin, global const float* row_omega_fine,
@@ -79,13 +83,21 @@ kernel void resample_footprint(global const float* src, global const float* keep
   u = UNYAW(u);
   v = UNYAW(v);
   // The cap around the texel, in source texels.
-  const float3 dc = normalize(o + 0.5f * (a0 + a1) * u + 0.5f * (b0 + b1) * v);
-  float cos_rho = 1.0f;
-  float2 corner_ab[4] = {(float2)(a0, b0), (float2)(a1, b0), (float2)(a0, b1), (float2)(a1, b1)};
-  for (int k = 0; k < 4; ++k) cos_rho = min(cos_rho, dot(normalize(o + corner_ab[k].x * u + corner_ab[k].y * v), dc));
+  const float3 dc = unit(o + 0.5f * (a0 + a1) * u + 0.5f * (b0 + b1) * v);
+  // The cap's radius from the longest chord to a corner, rho = 2 asin(chord / 2): well conditioned, where acos of a
+  // cosine near 1 is not.
+  float chord2 = 0.0f;
+  const float2 corner_ab[4] = {(float2)(a0, b0), (float2)(a1, b0), (float2)(a0, b1), (float2)(a1, b1)};
+  for (int k = 0; k < 4; ++k) {
+    const float3 dk = unit(o + corner_ab[k].x * u + corner_ab[k].y * v) - dc;
+    chord2 = fmax(chord2, dot(dk, dk));
+  }
   const int rb = rd * q, gw = w * rb, gh = h * rb;
-  const float rho0 = acos(clamp(cos_rho, -1.0f, 1.0f)) * 1.001f + 1e-5f;
-  const float theta_c = acos(clamp(dc.y, -1.0f, 1.0f)), phi_c = atan2(dc.z, dc.x), st = sin(theta_c);
+  const float rho0 = 2.0f * fast_asin(fmin(0.5f * sqrt(chord2), 1.0f)) * 1.001f + 1e-5f;
+  // The cap's centre; phi_c is within phi_error of atan2 (kernels/inverse_trig.cl: 2e-6 rad and rounding), theta_c
+  // within 4e-7 of acos: both inside the margins below.
+  const float theta_c = fast_acos(clamp(dc.y, -1.0f, 1.0f)), phi_c = fast_atan2(dc.z, dc.x);
+  const float st = sqrt(dc.x * dc.x + dc.z * dc.z), phi_error = 4e-6f;
   // The texels (and, in cell units, the cells) that can touch the cap: rows [jlo, jhi], unwrapped columns
   // [klo, khi]; all columns when the cap holds a pole.
   int jlo, jhi, klo, khi, fjlo, fjhi, fklo = 0, fkhi = gw - 1;
@@ -100,9 +112,9 @@ kernel void resample_footprint(global const float* src, global const float* keep
     jhi = clamp((int)floor((theta_c + rho) / PI_F * h), 0, h - 1);
     klo = 0;
     khi = w - 1;
-    const float sr = sin(rho);
+    const float sr = sin_upper(rho);
     if (theta_c - rho > 0.0f && theta_c + rho < PI_F && sr < st) {
-      const float dphi = asin(sr / st) + 1e-5f;
+      const float dphi = fast_asin(sr / st) + 1e-5f + phi_error;
       klo = (int)floor((phi_c - dphi + PI_F) / (2.0f * PI_F) * w);
       khi = (int)floor((phi_c + dphi + PI_F) / (2.0f * PI_F) * w);
       if (khi - klo >= w) {
@@ -113,9 +125,9 @@ kernel void resample_footprint(global const float* src, global const float* keep
     const float rf = rho0 + PI_F / gh;
     fjlo = (int)floor((theta_c - rf) / PI_F * gh);
     fjhi = (int)floor((theta_c + rf) / PI_F * gh);
-    const float sf = sin(rf);
+    const float sf = sin_upper(rf);
     if (theta_c - rf > 0.0f && theta_c + rf < PI_F && sf < st && khi - klo < w - 1) {
-      const float dphi = asin(sf / st) + 2.0f * PI_F / gw;
+      const float dphi = fast_asin(sf / st) + 2.0f * PI_F / gw + phi_error;
       fklo = (int)floor((phi_c - dphi + PI_F) / (2.0f * PI_F) * gw);
       fkhi = (int)floor((phi_c + dphi + PI_F) / (2.0f * PI_F) * gw);
       all_columns = fkhi - fklo >= gw;
@@ -125,7 +137,7 @@ kernel void resample_footprint(global const float* src, global const float* keep
   float area = 0.0f, area_comp = 0.0f;
   for (int sj = jlo; sj <= jhi; ++sj) {
     for (int kk = klo; kk <= khi; ++kk) {
-      const int si = ((kk % w) + w) % w;
+      const int si = kk < 0 ? kk + w : (kk >= w ? kk - w : kk);  // klo > -w and khi < 2 w
       const float4 s = (float4)(vload3(sj * w + si, src), keep[sj * w + si]);
       // A bright texel is cut into rb x rb cells, any other into rd x rd: the edge tables are at rb per texel.
       const bool fine_texel = fine[sj * w + si] != 0;

@@ -143,17 +143,6 @@ inline float3 bright_sum_lanes(float3 r, global const float* table, int lanes, g
   return acc + (float3)(lane_sum(sr), lane_sum(sg), lane_sum(sb));
 }
 
-// atan2(y, x) in [-pi, pi] to about 1e-6 rad: a minimax polynomial for atan on [0, 1], pure arithmetic (PoCL's
-// atan2 costs more than the rest of a draw, and a vectorised branch pays for both sides).
-inline float fast_atan2(float y, float x) {
-  const float ax = fabs(x), ay = fabs(y), mx = fmax(ax, ay);
-  const float a = mx > 0.0f ? fmin(ax, ay) / mx : 0.0f, s = a * a;
-  float t = a * (0.99997726f + s * (-0.33262347f + s * (0.19354346f + s * (-0.11643287f + s * (0.05265332f + s * -0.01172120f)))));
-  t = ay > ax ? 0.5f * PI_F - t : t;
-  t = x < 0.0f ? PI_F - t : t;
-  return y < 0.0f ? -t : t;
-}
-
 // The equirect texel that a draw falls in (docs/conventions.md), for FIS reads of the source's own texels, in the
 // source's frame: world directions turned back by the yaw (UNYAW as in kernels/resample.cl).
 //

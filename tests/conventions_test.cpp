@@ -75,6 +75,15 @@ TEST(Conventions, CubeTexelSolidAnglesSumToAFace) {
   EXPECT_NEAR(cubeTexelSolidAngle(128, 128, 256) / mean, 6.0 / kPi, 0.01);
 }
 
+TEST(Conventions, FaceTexelSolidAnglesAreCubeTexelSolidAnglesBitForBit) {
+  for (int n : {1, 2, 7, 64, 257}) {
+    const std::vector<double> omega = faceTexelSolidAngles(n);
+    ASSERT_EQ(omega.size(), size_t(n) * n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) ASSERT_EQ(omega[size_t(j) * n + i], cubeTexelSolidAngle(i, j, n)) << n << " " << i << " " << j;
+  }
+}
+
 TEST(Conventions, EquirectRowSolidAnglesSumToTheSphere) {
   for (auto [w, h] : {std::pair{8, 4}, {1000, 500}, {1024, 512}, {7, 3}}) {
     double sum = 0;

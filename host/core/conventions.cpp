@@ -51,6 +51,19 @@ double cubeTexelSolidAngle(int i, int j, int n) {
   return faceRectSolidAngle(x0, y0, x1, y1);
 }
 
+// The same sums over a table of A at the (n + 1)^2 texel corners: one atan2 per corner instead of four per texel,
+// and bit for bit cubeTexelSolidAngle (the same corner values, added in the same order).
+std::vector<double> faceTexelSolidAngles(int n) {
+  std::vector<double> corner(size_t(n + 1) * (n + 1));
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) corner[size_t(j) * (n + 1) + i] = cornerArea(2.0 * i / n - 1.0, 2.0 * j / n - 1.0);
+  auto a = [&](int i, int j) { return corner[size_t(j) * (n + 1) + i]; };
+  std::vector<double> omega(size_t(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = a(i, j) - a(i, j + 1) - a(i + 1, j) + a(i + 1, j + 1);
+  return omega;
+}
+
 Vec3 equirectDirection(double u, double v) {
   const double theta = kPi * v, phi = 2.0 * kPi * u - kPi;
   return {std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <string_view>
+#include <vector>
 
 namespace envbake {
 
@@ -36,6 +37,8 @@ FaceCoord directionToFace(Vec3 d);
 // Exact solid angle of the face rectangle [x0, x1] x [y0, y1] (face coordinates).
 double faceRectSolidAngle(double x0, double y0, double x1, double y1);
 double cubeTexelSolidAngle(int i, int j, int n);
+// cubeTexelSolidAngle of every texel of a face (the same on all six), row-major: omega[j * n + i].
+std::vector<double> faceTexelSolidAngles(int n);
 
 // Equirect (lat-long), row 0 at the top: theta = pi v, phi = 2 pi u - pi.
 Vec3 equirectDirection(double u, double v);

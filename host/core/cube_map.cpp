@@ -6,9 +6,10 @@ namespace envbake {
 
 double cubeEnergy(const CubeMap& cube) {
   double e = 0;
+  const std::vector<double> omegas = faceTexelSolidAngles(cube.size);
   for (int j = 0; j < cube.size; ++j)
     for (int i = 0; i < cube.size; ++i) {
-      const double omega = cubeTexelSolidAngle(i, j, cube.size);
+      const double omega = omegas[size_t(j) * cube.size + i];
       for (int f = 0; f < 6; ++f) {
         const float* p = cube.at(f, i, j);
         e += luminance(p[0], p[1], p[2]) * omega;

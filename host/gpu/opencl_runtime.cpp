@@ -162,13 +162,22 @@ cl::Program& ClRuntime::program(const std::string& file) {
   return programs_.emplace(file, buildProgram(file, src->second)).first->second;
 }
 
+namespace {
+// The kernel files prepended to every other one, in order: the conventions' mappings, then the fast inverse
+// trigonometric functions (which use PI_F).
+const char* const kPreludeFiles[] = {"conventions.cl", "inverse_trig.cl"};
+}  // namespace
+
 cl::Program ClRuntime::buildProgram(const std::string& file, const std::string& source) {
   const auto& sources = embeddedKernelSources();
-  auto conv = sources.find("conventions.cl");
-  if (conv == sources.end()) throw ClError("kernel file kernels/conventions.cl is not embedded");
   // #line directives make build-log line numbers refer to the right file.
-  const std::string text = "#line 1 \"kernels/conventions.cl\"\n" + conv->second + "\n#line 1 \"kernels/" + file +
-                           "\"\n" + source;
+  std::string text;
+  for (const char* prelude : kPreludeFiles) {
+    auto it = sources.find(prelude);
+    if (it == sources.end()) throw ClError(std::string("kernel file kernels/") + prelude + " is not embedded");
+    text += "#line 1 \"kernels/" + std::string(prelude) + "\"\n" + it->second + "\n";
+  }
+  text += "#line 1 \"kernels/" + file + "\"\n" + source;
   const char* options = "-cl-std=CL1.2";
   const std::string key = programCacheKey(text, options);
   if (std::optional<cl::Program> cached = cachedProgram(key, options)) return *cached;
@@ -201,8 +210,9 @@ std::string ClRuntime::programCacheKey(const std::string& text, const char* opti
 std::string ClRuntime::resultCacheKey(const std::string& file, const std::string& settings) const {
   const auto& sources = embeddedKernelSources();
   std::string text = "result of kernels/" + file + ": " + settings + "\n";
-  for (const std::string& f : {std::string("conventions.cl"), file})
-    if (auto it = sources.find(f); it != sources.end()) text += it->second;
+  for (const char* prelude : kPreludeFiles)
+    if (auto it = sources.find(prelude); it != sources.end()) text += it->second;
+  if (auto it = sources.find(file); it != sources.end()) text += it->second;
   return programCacheKey(text, "");
 }
 

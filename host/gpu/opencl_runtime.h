@@ -50,10 +50,10 @@ class ClRuntime {
     return buffer(flags, v.size() * sizeof(T), const_cast<void*>(static_cast<const void*>(v.data())));
   }
 
-  // Builds kernels/conventions.cl followed by kernels/<file> (cached per file). A build failure throws
-  // ClError carrying the kernel file name and the full build log.
+  // Builds kernels/conventions.cl and kernels/inverse_trig.cl followed by kernels/<file> (cached per file). A build
+  // failure throws ClError carrying the kernel file name and the full build log.
   cl::Program& program(const std::string& file);
-  // Builds kernels/conventions.cl followed by source, reporting failures as from kernels/<file>; from the binary kept
+  // Builds the same prelude followed by source, reporting failures as from kernels/<file>; from the binary kept
   // by an earlier run when there is one (host/gpu/program_cache.h), and keeps this one's.
   cl::Program buildProgram(const std::string& file, const std::string& source);
 

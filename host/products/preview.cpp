@@ -65,20 +65,6 @@ double texelLuminance(const CubeMap& c, int face, int i, int j) {
   return std::max(0.0, luminance(t.r, t.g, t.b));
 }
 
-// Solid angle of each texel of one face (the same on all six), from the corner areas A(x, y) of the (n + 1)^2 texel
-// corners: omega = A(x0, y0) - A(x0, y1) - A(x1, y0) + A(x1, y1) (docs/conventions.md), one atan2 per corner.
-std::vector<double> faceSolidAngles(int n) {
-  std::vector<double> corner(size_t(n + 1) * (n + 1));
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i)
-      corner[size_t(j) * (n + 1) + i] = faceRectSolidAngle(0, 0, 2.0 * i / n - 1.0, 2.0 * j / n - 1.0);  // A(x, y)
-  auto a = [&](int i, int j) { return corner[size_t(j) * (n + 1) + i]; };
-  std::vector<double> w(size_t(n) * n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) w[size_t(j) * n + i] = a(i, j) - a(i, j + 1) - a(i + 1, j) + a(i + 1, j + 1);
-  return w;
-}
-
 // ---- image ------------------------------------------------------------------------------------------------------
 
 void fillBackground(PreviewImage& img) {
@@ -233,7 +219,7 @@ PreviewLayout previewLayout(int specularLevels, bool hasIrradiance) {
 double logAverageLuminance(const CubeMap& c) {
   const int n = c.size;
   if (n <= 0 || c.rgb.size() != size_t(6) * n * n * 3) return 0.0;
-  const std::vector<double> w = faceSolidAngles(n);
+  const std::vector<double> w = faceTexelSolidAngles(n);
   double sumW = 0, sumWY = 0;
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)

@@ -97,9 +97,7 @@ BrightSplit splitBrightTexels(const EquirectImage& img, double thresholdOverMean
 
 BrightSplit splitBrightTexels(const CubeMap& cube, double thresholdOverMean, size_t maxTexels) {
   const int n = cube.size;
-  std::vector<double> omega(size_t(n) * n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = cubeTexelSolidAngle(i, j, n);
+  const std::vector<double> omega = faceTexelSolidAngles(n);
   return split(
       size_t(6) * n * n, [&](size_t k) { return omega[k % (size_t(n) * n)]; },
       [&](size_t k) {

@@ -61,9 +61,7 @@ CubeMap downsampleCube(const CubeMap& base, int n) {
   while (cur.size > n) {
     const int c = cur.size, h = c / 2;
     if (c % 2) throw std::runtime_error("downsampleCube: face sizes must differ by a power of two");
-    std::vector<double> omega(size_t(c) * c);
-    for (int j = 0; j < c; ++j)
-      for (int i = 0; i < c; ++i) omega[size_t(j) * c + i] = cubeTexelSolidAngle(i, j, c);
+    const std::vector<double> omega = faceTexelSolidAngles(c);
     CubeMap next(h);
     for (int f = 0; f < 6; ++f)
       for (int j = 0; j < h; ++j)

@@ -125,9 +125,7 @@ double unpackFootprint(const std::vector<cl_float4>& out, const std::vector<cl_f
   cube = CubeMap(n);
   remainder = CubeMap(n);
   // Every face has the same texel solid angles: one table of n * n serves all six.
-  std::vector<double> omega(size_t(n) * n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = cubeTexelSolidAngle(i, j, n);
+  const std::vector<double> omega = faceTexelSolidAngles(n);
   double worstArea = 0;
   for (size_t t = 0; t < out.size(); ++t) {
     for (int ch = 0; ch < 3; ++ch) {

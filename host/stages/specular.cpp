@@ -111,9 +111,7 @@ std::vector<float> quadratureTable(ClRuntime& cl, const SpecularSource& src, siz
   const int texels = 6 * np * np;
   count = (texels + 15) / 16 * 16;
   std::vector<float> t(size_t(7) * count, 0.0f);
-  std::vector<double> omega(size_t(np) * np);  // the same on every face
-  for (int j = 0; j < np; ++j)
-    for (int i = 0; i < np; ++i) omega[size_t(j) * np + i] = cubeTexelSolidAngle(i, j, np);
+  const std::vector<double> omega = faceTexelSolidAngles(np);  // the same on every face
   int k = 0;
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < np; ++j)

@@ -26,6 +26,12 @@ namespace {
 constexpr double kFisCoefficient = 0.0077, kFisAlphaExponent = 1.6, kFisExponent = 0.7;
 constexpr double kQuadCoefficient = 0.12, kQuadCoarseCoefficient = 0.3;
 constexpr int kMinFisSamples = 32, kMaxFisSamples = 4096, kMinQuadFace = 8;
+// The pyramid level a chosen quadrature reads at the least (or the base). The model above is of relRMSE; a single
+// texel misses by more: on dikhololo_night at cube 256, np 8 left levels 4 and 5 (alpha 0.64 and 1) within 0.63%
+// and 0.43% but with a texel 6.7% and 6.8% off, past the 5% bound of docs/conventions.md; at np 32 they were 0.036%
+// and 0.031%, worst texel 0.62% and 0.97%, for 16 ms more over levels 3-5 (6 x 32^2 terms per texel at faces of 32
+// and less). Raised after the choice of method, so that it changes no choice.
+constexpr int kMinQuadFaceRead = 32;
 constexpr double kFisCostPerDraw = 29.0;
 // The bright-texel threshold T / mean: above it a texel is split off and summed exactly as a point on every
 // specular level (host/stages/bright_texels.h); it rises when more than maxBrightTexels texels are above it. The
@@ -88,10 +94,11 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
     else if (s.samples > 0) useQuad = false;
     else if (fisMeets != quadMeets) useQuad = quadMeets;
     else useQuad = quadCost <= fisCost;
+    const int readNp = std::max(np, std::min(kMinQuadFaceRead, base));
     if (useQuad) {
       p.method = LevelMethod::Quadrature;
-      p.quadrature_face_size = np;
-      p.estimated_error = quadError(p.alpha, np);
+      p.quadrature_face_size = readNp;
+      p.estimated_error = quadError(p.alpha, readNp);
     } else {
       p.method = LevelMethod::Fis;
       p.samples = draws;
@@ -100,6 +107,7 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
     p.why = fmt("remainder cv %.3f, alpha %.4f, target %.4f: ", cv, p.alpha, target) +
             fmt("fis needs %.0f draws (est. %.4f, cost %.0f); ", draws, fisError(cv, p.alpha, draws), fisCost) +
             fmt("quadrature needs face %.0f (est. %.4f, cost %.0f)", np, quadError(p.alpha, np), quadCost) +
+            (useQuad && readNp != np ? fmt(", reads face %.0f for the worst texel", readNp) : "") +
             (s.method != SpecularMethod::Auto ? "; method forced" : s.samples > 0 ? "; samples forced" : "");
     out.push_back(p);
   }
