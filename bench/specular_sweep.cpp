@@ -20,7 +20,7 @@ using namespace envbake;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s MAP [--downsize F] [--cube N] [--levels K] [--threshold T] [--texels M] [--fis N] [--bias B] [--quick 1]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s MAP [--downsize F] [--cube N] [--levels K] [--threshold T] [--texels M] [--fis N] [--bias B] [--quick 1] [--level K] [--methods fis,quad,window]\n", argv[0]);
     return 2;
   }
   int factor = 1, n0 = 256, levels = 0, maxTexels = 1500;
@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
   std::vector<int> fisCounts{16, 32, 64, 128, 256, 512, 1024};
   std::vector<double> biases{0.0, 1.0};
   bool quick = false;
+  int onlyLevel = 0;              // --level K: that level only
+  std::string methods = "fis,quad,window";  // --methods: which of them
+
   for (int a = 2; a + 1 < argc; a += 2) {
     std::string k = argv[a];
     if (k == "--downsize") factor = std::atoi(argv[a + 1]);
@@ -38,6 +41,8 @@ int main(int argc, char** argv) {
     else if (k == "--fis") fisCounts = {std::atoi(argv[a + 1])};
     else if (k == "--bias") biases = {std::atof(argv[a + 1])};
     else if (k == "--quick") quick = std::atoi(argv[a + 1]) != 0;
+    else if (k == "--level") onlyLevel = std::atoi(argv[a + 1]);
+    else if (k == "--methods") methods = argv[a + 1];
   }
   EquirectImage img = boxDownsize(loadMap(argv[1]).image, factor);
   ClRuntime cl("auto");
@@ -51,7 +56,9 @@ int main(int argc, char** argv) {
               src.bright.remainder_max_over_mean, src.bright.remainder_cv);
   const reference::SourceTexels ref = reference::sourceTexels(img);
   std::vector<LevelPlan> plans = planSpecularLevels(n0, count, src.pyramid_sizes.front(), src.bright, s);
+  auto wanted = [&](const char* m) { return methods.find(m) != std::string::npos; };
   for (int k = 1; k < count; ++k) {
+    if (onlyLevel > 0 && k != onlyLevel) continue;
     const LevelPlan base = plans[k];
     const int n = base.face_size;
     const auto ids = reference::texelSubset(n, size_t(maxTexels));
@@ -66,6 +73,7 @@ int main(int argc, char** argv) {
     };
     for (double bias : biases)
       for (int samples : fisCounts) {
+        if (!wanted("fis")) break;
         LevelPlan p = base;
         p.method = LevelMethod::Fis;
         p.samples = samples;
@@ -80,7 +88,10 @@ int main(int argc, char** argv) {
       LevelPlan p = base;
       p.method = LevelMethod::Quadrature;
       p.quadrature_face_size = np;
-      measure(p, "quad", np);
+      if (wanted("quad")) measure(p, "quad", np);
+      if (n % 8 != 0 || !wanted("window")) continue;
+      p.method = LevelMethod::Window;
+      measure(p, "window", np);
     }
   }
 }

@@ -402,3 +402,75 @@ kernel void specular_quadrature(global const float* table, int count, global con
   const float3 val = wsum > 0.0f ? num / wsum : (float3)(0.0f);
   dst[(face * n + j) * n + i] = (float4)(val, 0.0f);
 }
+
+// specular_window: the quadrature over a window of pyramid texels around R, finest next to R and coarser farther out,
+// instead of every texel of one level. Ring i reads pyramid level np_i (np_0 the finest, each next one half as fine)
+// with weight w(c) (s_{i+1}(c) - s_i(c)), s_i the ramp in c from 0 at cos(beta theta_i) to 1 at cos(theta_i) (s_0 = 0,
+// the last ring's outer s = 1): the rings' weights add up to w everywhere, and each ring starts where the lobe has
+// fallen off enough for its level's texels to be small next to the distance from R (host/stages/specular_window.h). The sums are
+// normalised by the same rings' sum of w, so a constant map stays exactly constant; the bright texels are summed as
+// in the other kernels and normalised by the lobe's exact integral (bright_scale), as FIS does.
+//
+// A work-item is a 4 x 4 block of output texels, one per float16 lane; an 8 x 8 tile (four blocks) shares one list
+// of window texels per ring, built on the host: every texel whose centre can carry weight for any of the tile's
+// texels. The list is read one texel at a time, the same for every lane, so no lane gathers.
+kernel void specular_window(global const float* texels, int stride, global const int* entries,
+                            global const int* tile_first, global const float4* bands, int rings, float a2,
+                            float bright_scale, int n, global const float4* bright_dir,
+                            global const float4* bright_energy, int bright_count, global const float* horizon,
+                            global float4* dst) {
+  const int bx = get_global_id(0), by = get_global_id(1), face = get_global_id(2);
+  if (4 * bx >= n || 4 * by >= n) return;
+  const float16 li = (float16)(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3);
+  const float16 lj = (float16)(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+  const float16 a = (2.0f * (4 * bx + li + 0.5f)) / n - 1.0f, b = (2.0f * (4 * by + lj + 0.5f)) / n - 1.0f;
+  const float3 o = cube_direction(face, 0.0f, 0.0f);
+  const float3 u = cube_direction(face, 1.0f, 0.0f) - o, v = cube_direction(face, 0.0f, 1.0f) - o;
+  float16 rx = o.x + a * u.x + b * v.x, ry = o.y + a * u.y + b * v.y, rz = o.z + a * u.z + b * v.z;
+  const float16 inv = rsqrt(rx * rx + ry * ry + rz * rz);
+  rx *= inv;
+  ry *= inv;
+  rz *= inv;
+  const int tiles = n / 8, tile0 = (by / 2) * tiles + bx / 2;
+  texels += face * 7 * stride;  // face f's copy of the table: face 0's lists index it
+  float16 nr = (float16)(0.0f), ng = (float16)(0.0f), nb = (float16)(0.0f), den = (float16)(0.0f);
+  for (int ring = 0; ring < rings; ++ring) {
+    const float4 band = bands[ring];  // s_i and s_{i+1} as ramps: clamp(c slope + offset, 0, 1)
+    const int e1 = tile_first[tile0 * rings + ring + 1];
+    for (int e = tile_first[tile0 * rings + ring]; e < e1; ++e) {
+      const int t = entries[e];
+      const float16 c = rx * texels[t] + ry * texels[stride + t] + rz * texels[2 * stride + t];
+      const float16 q = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
+      const float16 part = clamp(c * band.z + band.w, 0.0f, 1.0f) - clamp(c * band.x + band.y, 0.0f, 1.0f);
+      const float16 w = select((float16)(0.0f), texels[3 * stride + t] * part * native_divide(c, q * q), c > 0.0f);
+      nr += w * texels[4 * stride + t];
+      ng += w * texels[5 * stride + t];
+      nb += w * texels[6 * stride + t];
+      den += w;
+    }
+  }
+  const float16 norm = select((float16)(0.0f), native_recip(den), den > 0.0f);
+  nr *= norm;
+  ng *= norm;
+  nb *= norm;
+  // The bright texels, each a point (the host uses this kernel only where the lobe resolves every bright texel:
+  // alpha >= 4 rho, bright_sum's test), those behind every texel of the tile skipped.
+  const float3 centre = normalize(cube_direction(face, (16.0f * (bx / 2) + 8.0f) / n - 1.0f, (16.0f * (by / 2) + 8.0f) / n - 1.0f));
+  const float behind = horizon[tile0];
+  for (int k = 0; k < bright_count; ++k) {
+    const float4 l = bright_dir[k];
+    if (dot(centre, l.xyz) <= behind) continue;
+    const float4 en = bright_energy[k];
+    const float16 c = rx * l.x + ry * l.y + rz * l.z;
+    const float16 q = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
+    const float16 w = select((float16)(0.0f), bright_scale * native_divide(c, q * q), c > 0.0f);
+    nr += w * en.x;
+    ng += w * en.y;
+    nb += w * en.z;
+  }
+  float vr[16], vg[16], vb[16];
+  vstore16(nr, 0, vr);
+  vstore16(ng, 0, vg);
+  vstore16(nb, 0, vb);
+  for (int k = 0; k < 16; ++k) dst[(face * n + 4 * by + (k >> 2)) * n + 4 * bx + (k & 3)] = (float4)(vr[k], vg[k], vb[k], 0.0f);
+}

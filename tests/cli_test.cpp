@@ -288,3 +288,19 @@ TEST(Cli, GltfLightWritesItsOwnFacesWhateverTheFormats) {
     EXPECT_TRUE(fs::exists(d / job / first)) << job;
   }
 }
+
+// gltf_light: false leaves the light out (its .gltf, its PNGs and their manifest entries); the other products stay.
+TEST(Cli, GltfLightFalseWritesNoLight) {
+  const fs::path d = scratch("gltf_off");
+  write(d / "job.yaml",
+        "output_dir: .\njobs:\n"
+        "  - name: off\n    input: {procedural: sky, width: 64}\n    cube_size: 8\n    dfg: false\n    gltf_light: false\n");
+  const CommandResult r = run("bake -q --preview off " + (d / "job.yaml").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(d / "off" / "gltf_light.gltf"));
+  EXPECT_FALSE(fs::exists(d / "off" / "gltf_light"));
+  const json m = manifest(d / "off" / "manifest.json");
+  for (const json& f : m["files"]) EXPECT_EQ(std::string(f["path"]).find("gltf_light"), std::string::npos) << f["path"];
+  EXPECT_TRUE(m["products"].contains("specular") && m["products"].contains("irradiance"));
+  EXPECT_FALSE(m["products"].contains("gltf_light"));
+}

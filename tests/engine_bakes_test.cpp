@@ -19,9 +19,10 @@ using json = nlohmann::json;
 
 namespace {
 
-// A 64-cube bake of a procedural sky for one engine; returns the job's folder.
-fs::path bakeFor(Engine e) {
-  const fs::path d = test::scratchFolder(std::string("engine_bake_") + name(e));
+// A 64-cube bake of a procedural sky for one engine; returns the job's folder. Each test names its own folder (tag):
+// ctest runs tests side by side, and one that corrupts its files must not do it under another's feet.
+fs::path bakeFor(Engine e, const std::string& tag) {
+  const fs::path d = test::scratchFolder(std::string("engine_bake_") + name(e) + "_" + tag);
   std::ofstream(d / "job.yaml") << "output_dir: .\njobs:\n  - name: sky\n"
                                    "    input: {procedural: sky, width: 1024, sun_diameter_deg: 8}\n"
                                    "    cube_size: 64\n    formats: [{engine: "
@@ -46,7 +47,7 @@ TEST(EngineBakes, EachPresetsFilesHoldItsMappingAndPassVerify) {
       {Engine::Three, {"three/specular/m0_px.png", "three/specular/m3_nz.png", "three/irradiance/m0_py.png"}}};
   for (const auto& [engine, files] : engines) {
     SCOPED_TRACE(name(engine));
-    const fs::path dir = bakeFor(engine);
+    const fs::path dir = bakeFor(engine, "verify");
     for (const std::string& f : files) EXPECT_TRUE(fs::exists(dir / f)) << f;
     std::ifstream in(dir / "manifest.json");
     const json m = json::parse(in);
@@ -80,7 +81,7 @@ TEST(EngineBakes, EachPresetsFilesHoldItsMappingAndPassVerify) {
 }
 
 TEST(EngineBakes, ACorruptedContainerFailsVerifyNamingTheFile) {
-  const fs::path dir = bakeFor(Engine::Unity);
+  const fs::path dir = bakeFor(Engine::Unity, "corrupted");
   const fs::path dds = dir / "unity/specular.dds";
   fs::resize_file(dds, fs::file_size(dds) - 100);
   const VerifyReport report = verifyBake(dir.string(), VerifyOptions{});

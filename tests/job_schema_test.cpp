@@ -28,6 +28,7 @@ TEST(JobSchema, DefaultsOfAMinimalJob) {
   EXPECT_EQ(j.rotation_deg, 0.0);
   EXPECT_TRUE(j.specular && j.irradiance && j.dfg);
   EXPECT_FALSE(j.cdf);
+  EXPECT_TRUE(j.gltf_light);
   ASSERT_EQ(j.formats.size(), 1u);
   EXPECT_EQ(j.formats[0].exr.pixel, ExrPixel::Half);
   EXPECT_EQ(j.formats[0].exr.compression, ExrCompression::Zip);
@@ -114,4 +115,13 @@ TEST(JobSchema, YamlSyntaxErrorHasAPosition) {
 TEST(JobSchema, ClosestKey) {
   EXPECT_EQ(closestKey("rotaton_deg", {"rotation_deg", "cube_size"}), "rotation_deg");
   EXPECT_EQ(closestKey("zzz", {"rotation_deg", "cube_size"}), "");
+}
+
+TEST(JobSchema, TheGltfLightIsAProductThatCanBeLeftOut) {
+  const ParsedJobFile off = parse("jobs:\n  - name: a\n    input: {procedural: sky}\n    gltf_light: false\n");
+  ASSERT_TRUE(off.ok()) << allErrors(off);
+  EXPECT_FALSE(off.file.jobs.at(0).gltf_light);
+  const ParsedJobFile bad = parse("jobs:\n  - name: a\n    input: {procedural: sky}\n    gltf_light: {size: 3}\n");
+  ASSERT_EQ(bad.errors.size(), 1u);
+  EXPECT_EQ(bad.errors[0].key, "jobs[0].gltf_light.size");
 }

@@ -42,9 +42,9 @@ TEST(SpecularPlan, EveryAutoLevelMeetsTheTarget) {
       s.error_target = target;
       for (const LevelPlan& p : planSpecularLevels(256, 6, 256, remainder(cv), s)) {
         if (p.level == 0) continue;
-        EXPECT_TRUE(p.method == LevelMethod::Fis || p.method == LevelMethod::Quadrature) << name(p.method);
+        EXPECT_NE(p.method, LevelMethod::Footprint);
         EXPECT_LE(p.estimated_error, target) << "cv " << cv << " target " << target << " level " << p.level;
-        if (p.method == LevelMethod::Quadrature) {
+        if (p.method != LevelMethod::Fis) {
           EXPECT_GE(p.quadrature_face_size, 8);
           EXPECT_LE(p.quadrature_face_size, 256);
         } else {
@@ -116,4 +116,20 @@ TEST(SpecularPlan, EachLevelTakesTheMappingsRoughnessAndLevel0ALobeWhereItHasOne
   const LevelPlan p0 = planSpecularLevels(128, 8, 128, remainder(1.0), unreal)[0];
   EXPECT_NEAR(p0.roughness, 0.0556811698837712, 1e-12);
   EXPECT_NE(p0.method, LevelMethod::Footprint);
+}
+
+// The window quadrature (host/stages/specular_window.h) takes the wide levels whose faces it tiles (64 and more), where
+// it costs less than FIS or the full quadrature; never where a bright texel is wider than a quarter of the lobe (the
+// kernel sums bright texels as points), nor when a method or a sample count is forced.
+TEST(SpecularPlan, TheWideNarrowLevelsTakeTheWindow) {
+  const auto plans = planSpecularLevels(256, 6, 256, remainder(1.4), SpecularSettings{});
+  EXPECT_EQ(plans[1].method, LevelMethod::Window) << plans[1].why;
+  EXPECT_EQ(plans[2].method, LevelMethod::Window) << plans[2].why;
+  for (int k = 3; k < 6; ++k) EXPECT_NE(plans[k].method, LevelMethod::Window) << k << ": " << plans[k].why;
+  BrightSplitSummary wide = remainder(1.4);
+  wide.max_rho = 0.02;  // 4 rho = 0.08 > alpha 0.04 at level 1
+  EXPECT_NE(planSpecularLevels(256, 6, 256, wide, SpecularSettings{})[1].method, LevelMethod::Window);
+  SpecularSettings forced;
+  forced.method = SpecularMethod::Quadrature;
+  EXPECT_EQ(planSpecularLevels(256, 6, 256, remainder(1.4), forced)[1].method, LevelMethod::Quadrature);
 }

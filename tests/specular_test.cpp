@@ -180,7 +180,7 @@ TEST(Specular, SoftBoxStudioWithoutThousandsOfDraws) {
   expectFinite(chain, "studio");
   EXPECT_EQ(chain.bright.texels, 0u);
   const LevelPlan& one = chain.levels[1].plan;
-  EXPECT_TRUE(one.method == LevelMethod::Quadrature || one.samples <= 512) << one.why;
+  EXPECT_TRUE(one.method != LevelMethod::Fis || one.samples <= 512) << one.why;
   const reference::SourceTexels src = reference::sourceTexels(img);
   for (size_t k = 1; k < chain.levels.size(); ++k) {
     const SpecularLevel& lv = chain.levels[k];

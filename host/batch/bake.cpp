@@ -120,7 +120,7 @@ void bakeProducts(const ProductContext& cx, const BakeRunOptions& run, Manifest&
     add(m, "irradiance", (irradiance = bakeIrradianceProduct(cx, specular ? &specular->source : nullptr))->result);
   if (specular) specular->source = SpecularSource();  // the device buffers, no longer needed
   if (job.dfg) add(m, "dfg", (dfg = bakeDfgProduct(cx))->result);
-  if (specular && irradiance)
+  if (specular && irradiance && job.gltf_light)
     add(m, "gltf_light", bakeGltfLightProduct(cx, irradiance->baked.irradiance, specular->chain));
   if (specular && irradiance)
     add(m, "engine_files", bakeEngineFilesProduct(cx, specular->chain, irradiance->baked.irradiance));

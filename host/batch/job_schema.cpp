@@ -239,8 +239,8 @@ YAML::Node mergeUnder(const YAML::Node& defaults, const YAML::Node& job) {
 }
 
 bool hasWildcard(const std::string& p) { return p.find_first_of("*?[") != std::string::npos; }
-const std::vector<std::string> kJobKeys{"name",     "input",      "rotation_deg", "cube_size", "specular",
-                                        "irradiance", "dfg",      "cdf",          "formats"};
+const std::vector<std::string> kJobKeys{"name", "input", "rotation_deg", "cube_size", "specular", "irradiance",
+                                        "dfg",  "cdf",   "gltf_light",   "formats"};
 const std::vector<std::string> kSpecularKeys{"levels",  "min_face_size", "error_target",
                                              "samples", "method",        "roughness_mapping"};
 const std::vector<std::string> kDfgKeys{"size", "multiscatter"};
@@ -525,6 +525,7 @@ void readProducts(Reader& r, const YAML::Node& jn, const std::string& k, Job& jo
   }
   if (const YAML::Node c = jn["cdf"]; c && r.product(c, k + ".cdf", job.cdf, kCdfKeys) && c.IsMap())
     readCdf(r, c, k, job.cdf_settings);
+  if (const YAML::Node g = jn["gltf_light"]) r.product(g, k + ".gltf_light", job.gltf_light, {});
 }
 
 // The engines of a job's formats: the chain is baked for their roughness mapping (one per job: entries whose engines

@@ -103,6 +103,7 @@ struct Job {
   double rotation_deg = 0.0;
   int cube_size = 0;  // 0: auto (autoCubeSize of the source width)
   bool specular = true, irradiance = true, dfg = true, cdf = false;
+  bool gltf_light = true;  // gltf_light.gltf and its PNGs, where the job bakes specular and irradiance
   SpecularSettings specular_settings;
   IrradianceSettings irradiance_settings;
   CdfSettings cdf_settings;

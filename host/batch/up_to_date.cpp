@@ -54,6 +54,7 @@ json productSettingsJson(const Job& job) {
   json j = productSettingsWithoutMapping(job);
   const RoughnessMapping m = job.specular_settings.roughness_mapping;
   if (job.specular && m != RoughnessMapping::Envbake) j["specular"]["roughness_mapping"] = name(m);
+  if (!job.gltf_light) j["gltf_light"] = false;  // only when off, for the same reason
   return j;
 }
 

@@ -76,8 +76,8 @@ int cmdChart(const std::string& jobFile, const std::string& device, const std::s
   if (!methods.empty()) {
     opt.methods = split(methods);
     for (const std::string& m : opt.methods)
-      if (m != "fis" && m != "quadrature" && m != "auto") {
-        std::cerr << "envbake: --methods: '" << m << "' is not one of fis, quadrature, auto\n";
+      if (m != "fis" && m != "quadrature" && m != "window" && m != "auto") {
+        std::cerr << "envbake: --methods: '" << m << "' is not one of fis, quadrature, window, auto\n";
         return kExitInvalid;
       }
   }
@@ -416,7 +416,7 @@ CLI::App* addChartCommand(CLI::App& app, std::string& jobFile, std::string& devi
                                             "timed and measured against the CPU reference");
   chart->add_option("JOBFILE", jobFile, "the job file")->required();
   chart->add_option("--samples", a.samples, "FIS draw counts, e.g. 16,32,64 (default 16 ... 4096)");
-  chart->add_option("--methods", a.methods, "fis,quadrature,auto (default all)");
+  chart->add_option("--methods", a.methods, "fis,quadrature,window,auto (default all)");
   chart->add_option("--out", a.out, "output folder (default <output_dir>/chart)");
   chart->add_option("--texels", a.texels, "reference texels per level above face 16 (default 1500)");
   chart->add_option("--device", device, "OpenCL device");

@@ -36,6 +36,11 @@ json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain&
       j["method_detail"] = "filtered importance sampling of the remainder's pyramid + exact bright texels";
       j["samples"] = p.samples;
       j["lod_bias"] = p.lod_bias;
+    } else if (p.method == LevelMethod::Window) {
+      j["method_detail"] = "quadrature over a window of the remainder's pyramid around R (the finest level next to R, "
+                           "coarser levels farther out) + exact bright texels";
+      j["samples"] = p.samples;
+      j["quadrature_face_size"] = p.quadrature_face_size;
     } else {
       j["method_detail"] = "quadrature over every texel of one pyramid level of the remainder + exact bright texels";
       j["samples"] = 6 * p.quadrature_face_size * p.quadrature_face_size;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/conventions.h"
+#include "core/parallel_for.h"
 
 namespace envbake {
 
@@ -25,30 +26,32 @@ CubePyramid buildCubePyramid(const CubeMap& base) {
     const int s = p.sizes[lv] + 2;
     return &p.rgba[(p.offsets[lv] + (size_t(face) * s + j + 1) * s + i + 1) * 4];
   };
-  for (int f = 0; f < 6; ++f)
-    for (int j = 0; j < base.size; ++j)
-      for (int i = 0; i < base.size; ++i) std::copy_n(base.at(f, i, j), 3, interior(0, f, i, j));
+  // Faces and levels on every hardware thread (the device waits for the pyramid); each item writes its own texels.
+  auto copyLevel = [&](const CubeMap& level, int lv) {
+    parallelFor(6, [&](size_t f) {
+      for (int j = 0; j < level.size; ++j)
+        for (int i = 0; i < level.size; ++i) std::copy_n(level.at(int(f), i, j), 3, interior(lv, int(f), i, j));
+    });
+  };
+  copyLevel(base, 0);
   CubeMap level = base;
   for (int lv = 1; lv < p.levels(); ++lv) {
     level = downsampleCube(level, p.sizes[lv]);
-    for (int f = 0; f < 6; ++f)
-      for (int j = 0; j < level.size; ++j)
-        for (int i = 0; i < level.size; ++i) std::copy_n(level.at(f, i, j), 3, interior(lv, f, i, j));
+    copyLevel(level, lv);
   }
   // Borders: the neighbouring face's texel under the border texel's direction.
-  for (int lv = 0; lv < p.levels(); ++lv) {
+  parallelFor(size_t(p.levels()) * 6, [&](size_t item) {
+    const int lv = int(item / 6), f = int(item % 6);
     const int n = p.sizes[lv], s = n + 2;
-    for (int f = 0; f < 6; ++f)
-      for (int y = 0; y < s; ++y)
-        for (int x = 0; x < s; ++x) {
-          if (x > 0 && x <= n && y > 0 && y <= n) continue;
-          const double a = 2.0 * (x - 0.5) / n - 1.0, b = 2.0 * (y - 0.5) / n - 1.0;
-          const FaceCoord fc = directionToFace(cubeDirection(f, a, b));
-          const int i = std::clamp(int(std::floor((fc.a + 1.0) * 0.5 * n)), 0, n - 1);
-          const int j = std::clamp(int(std::floor((fc.b + 1.0) * 0.5 * n)), 0, n - 1);
-          std::copy_n(interior(lv, fc.face, i, j), 4, &p.rgba[(p.offsets[lv] + (size_t(f) * s + y) * s + x) * 4]);
-        }
-  }
+    for (int y = 0; y < s; ++y)
+      for (int x = 0; x < s; x += (y == 0 || y == s - 1) ? 1 : s - 1) {  // the border ring only
+        const double a = 2.0 * (x - 0.5) / n - 1.0, b = 2.0 * (y - 0.5) / n - 1.0;
+        const FaceCoord fc = directionToFace(cubeDirection(f, a, b));
+        const int i = std::clamp(int(std::floor((fc.a + 1.0) * 0.5 * n)), 0, n - 1);
+        const int j = std::clamp(int(std::floor((fc.b + 1.0) * 0.5 * n)), 0, n - 1);
+        std::copy_n(interior(lv, fc.face, i, j), 4, &p.rgba[(p.offsets[lv] + (size_t(f) * s + y) * s + x) * 4]);
+      }
+  });
   return p;
 }
 
@@ -63,9 +66,9 @@ CubeMap downsampleCube(const CubeMap& base, int n) {
     if (c % 2) throw std::runtime_error("downsampleCube: face sizes must differ by a power of two");
     const std::vector<double> omega = faceTexelSolidAngles(c);
     CubeMap next(h);
-    for (int f = 0; f < 6; ++f)
-      for (int j = 0; j < h; ++j)
-        for (int i = 0; i < h; ++i) {
+    parallelFor(size_t(6) * h, [&](size_t row) {
+      const int f = int(row / h), j = int(row % h);
+      for (int i = 0; i < h; ++i) {
           double sum[3] = {0, 0, 0}, w = 0;
           for (int dj = 0; dj < 2; ++dj)
             for (int di = 0; di < 2; ++di) {
@@ -76,6 +79,7 @@ CubeMap downsampleCube(const CubeMap& base, int n) {
             }
           for (int ch = 0; ch < 3; ++ch) next.at(f, i, j)[ch] = float(sum[ch] / w);
         }
+    });
     cur = std::move(next);
   }
   return cur;

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/conventions.h"
 #include "stages/cube_pyramid.h"
 #include "stages/cube_resample.h"
+#include "stages/specular_window.h"
 #include "core/ggx_sampling.h"
 #include "core/stopwatch.h"
 
@@ -221,8 +223,10 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
     std::vector<cl_float4> bdir, benergy, bdu, bdv;
     for (const BrightTexel& b : split.texels) {
       bdir.push_back({{b.dir.x, b.dir.y, b.dir.z, 0.f}});
+      src.bright_dirs.push_back(Vec3(b.dir));
       benergy.push_back({{b.energy[0], b.energy[1], b.energy[2], 0.f}});
       const float rho = brightRho(b);
+      src.bright.max_rho = std::max(src.bright.max_rho, double(rho));
       bdu.push_back({{b.du.x, b.du.y, b.du.z, rho}});
       bdv.push_back({{b.dv.x, b.dv.y, b.dv.z, rho}});
     }
@@ -273,6 +277,43 @@ void enqueueQuadrature(ClRuntime& cl, cl::Program& prog, const SpecularSource& s
   k.setArg(10, cl_int(src.bright_lanes));
   k.setArg(11, dst);
   cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
+}
+
+// The window quadrature (kernels/specular.cl specular_window; host/stages/specular_window.h), into dst.
+void enqueueWindow(ClRuntime& cl, cl::Program& prog, const SpecularSource& src, const LevelPlan& p, cl::Buffer& dst,
+                   std::vector<cl::Buffer>& keep) {
+  const int n = p.face_size;
+  if (n % 8 != 0) throw std::logic_error("the window quadrature needs faces of a multiple of 8 (internal error)");
+  const std::vector<WindowRing> rings = windowRings(p.quadrature_face_size, p.alpha);
+  std::vector<WindowLevel> levels;
+  for (const WindowRing& r : rings) {
+    const size_t lv = size_t(std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), r.face_size) -
+                             src.pyramid_sizes.begin());
+    if (lv >= src.pyramid_sizes.size()) throw std::runtime_error("window face size is not a pyramid level (internal error)");
+    WindowLevel l;
+    l.face_size = r.face_size;
+    l.planes = quadratureTable(cl, src, lv, l.count);
+    levels.push_back(std::move(l));
+  }
+  const WindowLists lists = windowLists(rings, levels, n);
+  keep = {upload(cl, lists.texels), upload(cl, lists.entries), upload(cl, lists.first), upload(cl, lists.bands),
+          upload(cl, lists.horizon)};
+  cl::Kernel k(prog, "specular_window");
+  k.setArg(0, keep[0]);
+  k.setArg(1, cl_int(lists.stride));
+  k.setArg(2, keep[1]);
+  k.setArg(3, keep[2]);
+  k.setArg(4, keep[3]);
+  k.setArg(5, cl_int(rings.size()));
+  k.setArg(6, cl_float(p.alpha * p.alpha));
+  k.setArg(7, cl_float((p.alpha * p.alpha / kPi) / ggxLobeIntegral(p.alpha)));
+  k.setArg(8, cl_int(n));
+  k.setArg(9, src.bright_dir);
+  k.setArg(10, src.bright_energy);
+  k.setArg(11, cl_int(src.bright_count));
+  k.setArg(12, keep[4]);
+  k.setArg(13, dst);
+  cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n / 4), size_t(n / 4), 6));
 }
 
 // How FIS reads the environment at lod 0 for a lobe of this alpha on a pyramid of base face size nb.
@@ -366,7 +407,9 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
     cl::Program& prog = cl.program("specular.cl");
     cl::Buffer dst = cl.buffer(CL_MEM_WRITE_ONLY, size_t(6) * n * n * sizeof(cl_float4));
     const Stopwatch kernelTime;
+    std::vector<cl::Buffer> windowBuffers;  // alive until the kernel has run
     if (p.method == LevelMethod::Quadrature) enqueueQuadrature(cl, prog, src, p, dst);
+    else if (p.method == LevelMethod::Window) enqueueWindow(cl, prog, src, p, dst, windowBuffers);
     else enqueueFis(cl, prog, src, p, dst);
     CubeMap out = readCube(cl, dst, n);
     if (kernelMs) *kernelMs = kernelTime.ms();
@@ -388,6 +431,7 @@ SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSiz
   tail.bright_dv = src.bright_dv;
   tail.bright_lane_table = src.bright_lane_table;
   tail.bright_lanes = src.bright_lanes;
+  tail.bright_dirs = src.bright_dirs;
   tail.source_rem = src.source_rem;  // unread: a tail's base is coarser than the source (base_at_source false)
   tail.pyramid_sizes.assign(at, src.pyramid_sizes.end());
   for (size_t k = first; k < src.pyramid_offsets.size(); ++k) tail.pyramid_offsets.push_back(src.pyramid_offsets[k] - base);

@@ -15,6 +15,8 @@
 //   meets the target.
 #include "stages/specular_plan.h"
 
+#include "stages/specular_window.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +35,14 @@ constexpr int kMinFisSamples = 32, kMaxFisSamples = 4096, kMinQuadFace = 8;
 // and less). Raised after the choice of method, so that it changes no choice.
 constexpr int kMinQuadFaceRead = 32;
 constexpr double kFisCostPerDraw = 29.0;
+// The window quadrature (host/stages/specular_window.h), from its finest level np: relRMSE ~ 0.05 / (alpha np)^2 +
+// 1.4 / np^2, fitted to bench/specular_sweep.cpp on the nine maps of ../shared/hdri and the made studio at 1024x512
+// into cube 256, to bound the worst of them: level 1 from np 64 0.10-0.56% (estimate 0.80%), level 2 from np 32
+// 0.07-0.30% (0.33%) and from np 16 0.32-1.07% (1.31%), StageEnvCube the worst at each. A term costs about 1.2
+// quadrature terms (its texel is read by index, the same for 16 output texels). It tiles faces of 64 and more: below,
+// a level costs little either way, and the lists' setup would outweigh what it saves.
+constexpr double kWindowCoefficient = 0.05, kWindowCoarseCoefficient = 1.4, kWindowCostPerTerm = 1.2;
+constexpr int kMinWindowFace = 64;
 // The bright-texel threshold T / mean: above it a texel is split off and summed exactly as a point on every
 // specular level (host/stages/bright_texels.h); it rises when more than maxBrightTexels texels are above it. The
 // same 16 as host/stages/resample.h's kFineOverMean by choice, not by necessity: that one picks the texels level 0's
@@ -44,6 +54,9 @@ double fisError(double cv, double alpha, int n) {
 }
 double quadError(double alpha, int np) {
   return kQuadCoefficient / ((alpha * np) * (alpha * np)) + kQuadCoarseCoefficient / (double(np) * np);
+}
+double windowError(double alpha, int np) {
+  return kWindowCoefficient / ((alpha * np) * (alpha * np)) + kWindowCoarseCoefficient / (double(np) * np);
 }
 
 std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
@@ -95,7 +108,24 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
     else if (fisMeets != quadMeets) useQuad = quadMeets;
     else useQuad = quadCost <= fisCost;
     const int readNp = std::max(np, std::min(kMinQuadFaceRead, base));
-    if (useQuad) {
+    // The window: the coarsest finest level meeting the target, and the same floor for the worst texel.
+    int wnp = std::min(kMinQuadFace, base);
+    while (wnp < base && windowError(p.alpha, wnp) > target) wnp *= 2;
+    wnp = std::max(wnp, std::min(kMinQuadFaceRead, base));
+    // Never from the base itself: a lobe that needs it may be narrower than the source's texels, which FIS reads as
+    // they are (fisBaseRead, host/stages/specular.cpp), where the base is a resampled stand-in.
+    const bool windowFits = s.method == SpecularMethod::Auto && s.samples == 0 && p.face_size >= kMinWindowFace &&
+                            p.alpha >= 4 * bright.max_rho && 2 * wnp <= base;
+    const double windowCost = kWindowCostPerTerm * windowTerms(wnp, p.face_size, p.alpha);
+    const double chosenCost = useQuad ? 6.0 * readNp * readNp : fisCost;
+    const bool chosenMeets = useQuad ? quadError(p.alpha, readNp) <= target : fisMeets;
+    const bool useWindow = windowFits && windowError(p.alpha, wnp) <= target && (!chosenMeets || windowCost < chosenCost);
+    if (useWindow) {
+      p.method = LevelMethod::Window;
+      p.quadrature_face_size = wnp;
+      p.samples = int(std::lround(windowTerms(wnp, p.face_size, p.alpha)));
+      p.estimated_error = windowError(p.alpha, wnp);
+    } else if (useQuad) {
       p.method = LevelMethod::Quadrature;
       p.quadrature_face_size = readNp;
       p.estimated_error = quadError(p.alpha, readNp);
@@ -107,7 +137,9 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
     p.why = fmt("remainder cv %.3f, alpha %.4f, target %.4f: ", cv, p.alpha, target) +
             fmt("fis needs %.0f draws (est. %.4f, cost %.0f); ", draws, fisError(cv, p.alpha, draws), fisCost) +
             fmt("quadrature needs face %.0f (est. %.4f, cost %.0f)", np, quadError(p.alpha, np), quadCost) +
-            (useQuad && readNp != np ? fmt(", reads face %.0f for the worst texel", readNp) : "") +
+            (windowFits ? fmt("; window from face %.0f (est. %.4f, cost %.0f)", wnp, windowError(p.alpha, wnp), windowCost)
+                        : "") +
+            (useQuad && !useWindow && readNp != np ? fmt(", reads face %.0f for the worst texel", readNp) : "") +
             (s.method != SpecularMethod::Auto ? "; method forced" : s.samples > 0 ? "; samples forced" : "");
     out.push_back(p);
   }

@@ -14,16 +14,21 @@ namespace envbake {
 
 // How one level is integrated: level 0 by the footprint filter when its alpha is 0 (the mirror), every other level
 // (level 0 too where the roughness mapping gives it a lobe: Unreal) by FIS or quadrature.
-enum class LevelMethod { Footprint, Fis, Quadrature };
+// Window is the quadrature over a window of the level around R, coarser levels farther out
+// (host/stages/specular_window.h).
+enum class LevelMethod { Footprint, Fis, Quadrature, Window };
 template <>
 struct EnumNames<LevelMethod> {
-  static constexpr std::array<EnumEntry<LevelMethod>, 3> entries{
-      {{LevelMethod::Footprint, "footprint"}, {LevelMethod::Fis, "fis"}, {LevelMethod::Quadrature, "quadrature"}}};
+  static constexpr std::array<EnumEntry<LevelMethod>, 4> entries{{{LevelMethod::Footprint, "footprint"},
+                                                                  {LevelMethod::Fis, "fis"},
+                                                                  {LevelMethod::Quadrature, "quadrature"},
+                                                                  {LevelMethod::Window, "window"}}};
 };
 
 struct BrightSplitSummary {
   double threshold = 0, threshold_over_mean = 0, energy_fraction = 0, remainder_max_over_mean = 0, remainder_cv = 0;
   size_t texels = 0;
+  double max_rho = 0;  // the largest bright texel's angular half-diagonal (kernels/specular.cl bright_sum's rho)
 };
 
 struct LevelPlan {
@@ -31,7 +36,7 @@ struct LevelPlan {
   double roughness = 0, alpha = 0;
   LevelMethod method = LevelMethod::Footprint;
   int samples = 0;         // fis: draws per texel (before dropping those below the horizon)
-  int quadrature_face_size = 0;  // quadrature: the pyramid level's face size
+  int quadrature_face_size = 0;  // quadrature, window: the (finest) pyramid level's face size
   double lod_bias = 0;     // FIS source lod bias (0 measured best: bench/specular_sweep.cpp)
   double estimated_error = 0;  // relative RMSE the rule expects
   std::string why;             // the rule's inputs, in words

@@ -20,6 +20,7 @@
 #include "reference/sh9.h"
 #include "reference/specular.h"
 #include "stages/specular.h"
+#include "stages/specular_window.h"
 #include "core/stopwatch.h"
 
 namespace envbake {
@@ -127,8 +128,17 @@ void chartLevel(ClRuntime& cl, const Job& job, int k, const LevelPlan& base, con
       p.quadrature_face_size = np;
       add(p, "quadrature", 6 * np * np);
     }
+  if (wants(opt, "window") && n % 8 == 0 && base.alpha >= 4 * src.bright.max_rho)
+    for (int np : src.pyramid_sizes) {
+      if (np < 8 || np > 2 * n) continue;
+      LevelPlan p = base;
+      p.method = LevelMethod::Window;
+      p.quadrature_face_size = np;
+      add(p, "window", int(std::lround(windowTerms(np, n, base.alpha))));
+    }
   if (wants(opt, "auto"))
-    add(base, "auto", base.method == LevelMethod::Fis ? base.samples : 6 * base.quadrature_face_size * base.quadrature_face_size);
+    add(base, "auto", base.method == LevelMethod::Quadrature ? 6 * base.quadrature_face_size * base.quadrature_face_size
+                                                             : base.samples);
 }
 
 // The irradiance cube's point: the whole bakeIrradiance timed, measured against the reference irradiance cube.
@@ -239,18 +249,21 @@ void svgAxes(std::ostream& svg, const ChartFrame& f, double target) {
       << "<text x='15' y='" << T - 10 << "'>luminance relRMSE against the reference (log)</text>\n";
 }
 
-// One polyline per (map, method, level) of the FIS and quadrature rows, in time order.
+// One polyline per (map, method, level) of the FIS, quadrature and window rows, in time order.
 void svgCurves(std::ostream& svg, const ChartFrame& f, const std::vector<ChartRow>& rows) {
   const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
   std::map<std::string, std::vector<const ChartRow*>> curves;
   for (const ChartRow& r : rows)
-    if (r.method == "fis" || r.method == "quadrature")
+    if (r.method == "fis" || r.method == "quadrature" || r.method == "window")
       curves[r.map + " " + r.method + " L" + std::to_string(r.level)].push_back(&r);
   int c = 0;
   for (auto& [name, pts] : curves) {
     std::sort(pts.begin(), pts.end(), [](auto* a, auto* b) { return a->seconds < b->seconds; });
     svg << "<polyline fill='none' stroke='" << colours[c % 8] << "' stroke-width='1.5'"
-        << (pts[0]->method == "quadrature" ? " stroke-dasharray='4,2'" : "") << " points='";
+        << (pts[0]->method == "quadrature" ? " stroke-dasharray='4,2'"
+            : pts[0]->method == "window"   ? " stroke-dasharray='1,2'"
+                                           : "")
+        << " points='";
     for (auto* p : pts) svg << f.px(p->seconds) << "," << f.py(p->rel_rmse) << " ";
     svg << "'><title>" << name << "</title></polyline>\n";
     ++c;
@@ -284,7 +297,7 @@ std::string chartSvg(const std::vector<ChartRow>& rows, double target) {
   svgMarkers(svg, f, rows);
   svg << "<text x='" << f.L + 10 << "' y='" << f.T + 15
       << "'>solid: FIS over draw counts; dashed: quadrature over pyramid "
-      << "levels; dots: the auto rule; rings: irradiance; red squares: cmgen (whole run / its levels)</text>\n</svg>\n";
+      << "levels; dotted: the window quadrature from each level; dots: the auto rule; rings: irradiance; red squares: cmgen (whole run / its levels)</text>\n</svg>\n";
   return svg.str();
 }
 

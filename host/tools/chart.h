@@ -19,7 +19,7 @@ namespace envbake {
 
 struct ChartOptions {
   std::vector<int> samples{16, 32, 64, 128, 256, 512, 1024, 2048, 4096};
-  std::vector<std::string> methods{"fis", "quadrature", "auto"};
+  std::vector<std::string> methods{"fis", "quadrature", "window", "auto"};
   std::string out_dir;  // default <output_dir>/chart
   int texels = 1500;    // reference texels per level above face 16
   std::string cmgen = "auto";  // auto (cmgen on PATH, if any) | off | a path to cmgen
