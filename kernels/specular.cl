@@ -414,6 +414,12 @@ kernel void specular_quadrature(global const float* table, int count, global con
 // A work-item is a 4 x 4 block of output texels, one per float16 lane; an 8 x 8 tile (four blocks) shares one list
 // of window texels per ring, built on the host: every texel whose centre can carry weight for any of the tile's
 // texels. The list is read one texel at a time, the same for every lane, so no lane gathers.
+// The GGX weight c / t^2 of the header (without alpha^2 / pi) in lanes, 0 below the horizon.
+inline float16 lobe_lanes(float16 c, float a2) {
+  const float16 q = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
+  return select((float16)(0.0f), native_divide(c, q * q), c > 0.0f);
+}
+
 kernel void specular_window(global const float* texels, int stride, global const int* entries,
                             global const int* tile_first, global const float4* bands, int rings, float a2,
                             float bright_scale, int n, global const float4* bright_dir,
@@ -440,9 +446,8 @@ kernel void specular_window(global const float* texels, int stride, global const
     for (int e = tile_first[tile0 * rings + ring]; e < e1; ++e) {
       const int t = entries[e];
       const float16 c = rx * texels[t] + ry * texels[stride + t] + rz * texels[2 * stride + t];
-      const float16 q = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
       const float16 part = clamp(c * band.z + band.w, 0.0f, 1.0f) - clamp(c * band.x + band.y, 0.0f, 1.0f);
-      const float16 w = select((float16)(0.0f), texels[3 * stride + t] * part * native_divide(c, q * q), c > 0.0f);
+      const float16 w = texels[3 * stride + t] * part * lobe_lanes(c, a2);
       nr += w * texels[4 * stride + t];
       ng += w * texels[5 * stride + t];
       nb += w * texels[6 * stride + t];
@@ -462,8 +467,7 @@ kernel void specular_window(global const float* texels, int stride, global const
     if (dot(centre, l.xyz) <= behind) continue;
     const float4 en = bright_energy[k];
     const float16 c = rx * l.x + ry * l.y + rz * l.z;
-    const float16 q = 0.5f * (1.0f - c) + 0.5f * a2 * (1.0f + c);
-    const float16 w = select((float16)(0.0f), bright_scale * native_divide(c, q * q), c > 0.0f);
+    const float16 w = bright_scale * lobe_lanes(c, a2);
     nr += w * en.x;
     ng += w * en.y;
     nb += w * en.z;

@@ -223,7 +223,6 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
     std::vector<cl_float4> bdir, benergy, bdu, bdv;
     for (const BrightTexel& b : split.texels) {
       bdir.push_back({{b.dir.x, b.dir.y, b.dir.z, 0.f}});
-      src.bright_dirs.push_back(Vec3(b.dir));
       benergy.push_back({{b.energy[0], b.energy[1], b.energy[2], 0.f}});
       const float rho = brightRho(b);
       src.bright.max_rho = std::max(src.bright.max_rho, double(rho));
@@ -431,7 +430,6 @@ SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSiz
   tail.bright_dv = src.bright_dv;
   tail.bright_lane_table = src.bright_lane_table;
   tail.bright_lanes = src.bright_lanes;
-  tail.bright_dirs = src.bright_dirs;
   tail.source_rem = src.source_rem;  // unread: a tail's base is coarser than the source (base_at_source false)
   tail.pyramid_sizes.assign(at, src.pyramid_sizes.end());
   for (size_t k = first; k < src.pyramid_offsets.size(); ++k) tail.pyramid_offsets.push_back(src.pyramid_offsets[k] - base);

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "stages/bright_texels.h"
-#include "core/conventions.h"
 #include "core/cube_map.h"
 #include "core/equirect_image.h"
 #include "gpu/opencl_runtime.h"
@@ -56,7 +55,6 @@ struct SpecularSource {
   // The bright texels again as 7 planes of bright_lanes floats (kernels/specular.cl bright_sum_lanes).
   cl::Buffer bright_lane_table;
   int bright_lanes = 0;
-  std::vector<Vec3> bright_dirs;  // the bright texels' directions on the host (the window's per-tile lists)
   std::string level0_method;  // how level 0 was made, in words
   bool base_at_source = false;  // the base's texels are as fine as the source's (no finer base is taken from it)
   // An equirect source whose base is at its resolution, on the device as its own texels: the remainder (radiance

@@ -115,15 +115,15 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
     // Never from the base itself: a lobe that needs it may be narrower than the source's texels, which FIS reads as
     // they are (fisBaseRead, host/stages/specular.cpp), where the base is a resampled stand-in.
     const bool windowFits = s.method == SpecularMethod::Auto && s.samples == 0 && p.face_size >= kMinWindowFace &&
-                            p.alpha >= 4 * bright.max_rho && 2 * wnp <= base;
-    const double windowCost = kWindowCostPerTerm * windowTerms(wnp, p.face_size, p.alpha);
+                            windowResolvesBrightTexels(p.alpha, bright.max_rho) && 2 * wnp <= base;
+    const double terms = windowTerms(wnp, p.face_size, p.alpha), windowCost = kWindowCostPerTerm * terms;
     const double chosenCost = useQuad ? 6.0 * readNp * readNp : fisCost;
     const bool chosenMeets = useQuad ? quadError(p.alpha, readNp) <= target : fisMeets;
     const bool useWindow = windowFits && windowError(p.alpha, wnp) <= target && (!chosenMeets || windowCost < chosenCost);
     if (useWindow) {
       p.method = LevelMethod::Window;
       p.quadrature_face_size = wnp;
-      p.samples = int(std::lround(windowTerms(wnp, p.face_size, p.alpha)));
+      p.samples = int(std::lround(terms));
       p.estimated_error = windowError(p.alpha, wnp);
     } else if (useQuad) {
       p.method = LevelMethod::Quadrature;

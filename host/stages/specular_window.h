@@ -31,6 +31,10 @@ struct WindowRing {
   double inner, outer;  // it carries weight between these angles from R (0 and infinity at the ends)
   double band_lo_in, band_hi_in, band_lo_out, band_hi_out;  // cosines where s_i and s_{i+1} are 0 and 1
 };
+// The window sums bright texels as points (kernels/specular.cl specular_window): right where the lobe resolves each of
+// them, alpha >= 4 rho (rho the largest bright texel's angular half-diagonal, bright_sum's own test).
+inline bool windowResolvesBrightTexels(double alpha, double maxRho) { return alpha >= 4 * maxRho; }
+
 // The rings for a window whose finest level is np (a power of two).
 std::vector<WindowRing> windowRings(int np, double alpha);
 // About how many texels each output texel of an n face sums (windowLists' mean_terms, within a few percent): each ring's

@@ -128,7 +128,7 @@ void chartLevel(ClRuntime& cl, const Job& job, int k, const LevelPlan& base, con
       p.quadrature_face_size = np;
       add(p, "quadrature", 6 * np * np);
     }
-  if (wants(opt, "window") && n % 8 == 0 && base.alpha >= 4 * src.bright.max_rho)
+  if (wants(opt, "window") && n % 8 == 0 && windowResolvesBrightTexels(base.alpha, src.bright.max_rho))
     for (int np : src.pyramid_sizes) {
       if (np < 8 || np > 2 * n) continue;
       LevelPlan p = base;
