@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(envbake_bench resample_bench.cpp)
+add_executable(envbake_bench resample_bench.cpp encode_exr_bench.cpp)
 target_link_libraries(envbake_bench PRIVATE envbake_tools benchmark::benchmark)
 
 # Per-level luminance relRMSE of envbake's and cmgen's specular levels against the CPU reference (bench/vs-cmgen).

@@ -9,7 +9,9 @@
 #include "core/map_stats.h"
 #include "stages/procedural.h"
 #include "reference/resample.h"
+#include "stages/bright_texels.h"
 #include "stages/resample.h"
+#include "stages/specular_plan.h"
 #include "test_support.h"
 
 using namespace envbake;
@@ -165,4 +167,70 @@ TEST(Resample, OneBrightTexelAtThePoleOnAFaceEdgeAndAtACubeCorner) {
       for (float v : cube.rgb) ASSERT_TRUE(std::isfinite(v) && v >= 0);
     }
   }
+}
+
+namespace {
+
+// The largest difference between two cubes relative to max(|b|, floor) texel by texel, floor a thousandth of b's
+// mean.
+double worstRelativeDifference(const CubeMap& a, const CubeMap& b) {
+  double mean = 0;
+  for (float v : b.rgb) mean += std::fabs(v);
+  const double floor = 1e-3 * mean / double(b.rgb.size());
+  double worst = 0;
+  for (size_t t = 0; t < a.rgb.size(); ++t)
+    worst = std::max(worst, std::fabs(double(a.rgb[t]) - b.rgb[t]) / std::max(std::fabs(double(b.rgb[t])), floor));
+  return worst;
+}
+
+}  // namespace
+
+TEST(Resample, TheSymmetricKernelEqualsClippingEveryTexel) {
+  // One texel's clipped areas serve its 16 or 8 images (kernels/resample.cl): the cubes must be those of clipping
+  // every texel on its own, to rounding, for the value and for the remainder (the bright split's keep), with
+  // bright texels (the fine cells) among the images, and for an EXR lat-long (a quarter turn: its columns shift).
+  ProceduralSpec point;
+  point.kind = ProceduralKind::Point;
+  point.width = 512;
+  point.value = {1e6f, 1e6f, 1e6f};
+  point.background = {0.1f, 0.1f, 0.1f};
+  point.elevation_deg = 35.26439;
+  point.azimuth_deg = 45;
+  std::vector<std::pair<std::string, EquirectImage>> maps = {{"point", generateProcedural(runtime(), point)},
+                                                              {"sun sky", generateProcedural(runtime(), sunSky(2, 5e4f))}};
+  for (const std::string& name : {std::string("st_fagans_interior_512.hdr"), std::string("KernerEnvLatLong_512.exr")})
+    maps.push_back({name, loadMap(dataMap(name)).image});
+  for (const auto& [name, img] : maps) {
+    const std::vector<float> keep = splitBrightTexels(img, brightThresholdOverMean(), maxBrightTexels()).keep;
+    for (int n : {2, 6, 64, 256}) {
+      ResampleInfo used, ignored;
+      CubeMap remUsed, remIgnored;
+      const CubeMap a = resampleToCube(runtime(), img, n, keep, remUsed, &used, FootprintSymmetry::Use);
+      const CubeMap b = resampleToCube(runtime(), img, n, keep, remIgnored, &ignored, FootprintSymmetry::Ignore);
+      ASSERT_TRUE(used.symmetric && !ignored.symmetric) << name;
+      const double value = worstRelativeDifference(a, b), remainder = worstRelativeDifference(remUsed, remIgnored);
+      std::printf("[ measured ] %s -> %d: symmetric against every texel clipped: value %.2e, remainder %.2e, "
+                  "solid angle %.2e against %.2e; %.0f ms against %.0f ms\n",
+                  name.c_str(), n, value, remainder, used.max_solid_angle_error, ignored.max_solid_angle_error,
+                  used.kernel_ms, ignored.kernel_ms);
+      EXPECT_LT(value, 2e-5) << name << " at " << n;
+      EXPECT_LT(remainder, 2e-5) << name << " at " << n;
+      EXPECT_NEAR(used.max_solid_angle_error, ignored.max_solid_angle_error, 1e-5) << name << " at " << n;
+    }
+  }
+}
+
+TEST(Resample, ARotatedOrOddSizedSourceClipsEveryTexel) {
+  EquirectImage img = constantMap(64, {1.0f, 1.0f, 1.0f});
+  ResampleInfo info;
+  resampleToCube(runtime(), img, 16, &info);
+  EXPECT_TRUE(info.symmetric);
+  resampleToCube(runtime(), img, 7, &info);
+  EXPECT_FALSE(info.symmetric) << "odd face size";
+  img.yaw_deg = -90;  // an OpenEXR lat-long: a whole number of columns
+  resampleToCube(runtime(), img, 16, &info);
+  EXPECT_TRUE(info.symmetric) << "a quarter turn";
+  img.yaw_deg = 10;
+  resampleToCube(runtime(), img, 16, &info);
+  EXPECT_FALSE(info.symmetric) << "rotated source";
 }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "io/atomic_file.h"
+#include "batch/path_template.h"
 #include "products/cdf_product.h"
 #include "products/dfg_product.h"
 #include "stages/environment.h"
@@ -137,6 +138,32 @@ void bakeProducts(const ProductContext& cx, const BakeRunOptions& run, Manifest&
 
 JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress,
                   const BakeRunOptions& run) {
+  return bakeJob(cl, file, job, progress, run,
+                 [&] { return resolveEnvironment(&cl, job.input, job.rotation_deg, job.cube_size); });
+}
+
+Environment readFileEnvironment(const Job& job) {
+  return resolveEnvironment(nullptr, job.input, job.rotation_deg, job.cube_size);
+}
+
+std::vector<std::string> kernelFilesFor(const Job& job) {
+  std::vector<std::string> files;
+  if (job.input.is_procedural) files.push_back("procedural.cl");
+  if (job.specular || job.irradiance) files.push_back("resample.cl");
+  if (job.specular) files.push_back("specular.cl");
+  if (job.irradiance) files.push_back("sh9.cl");
+  if (job.dfg) files.push_back("dfg.cl");
+  if (job.cdf) files.push_back("cdf.cl");
+  for (const OutputFormat& f : job.formats)
+    if (isContainer(f.format) && f.container.pixel == GpuPixel::Bc6h) {
+      files.push_back("bc6h.cl");
+      break;
+    }
+  return files;
+}
+
+JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress,
+                  const BakeRunOptions& run, const EnvironmentReader& read) {
   JobResult res;
   res.name = job.name;
   const Stopwatch sw;
@@ -148,7 +175,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
     const fs::path dir = fs::path(file.output_dir) / job.name;
     res.output_dir = dir.string();
     stage(job.input.is_procedural ? "generate" : "load");
-    const Environment env = resolveEnvironment(&cl, job.input, job.rotation_deg, job.cube_size);
+    const Environment env = read();
     m = manifestHeader(cl, file, job, env);
     removeManifest(dir / "manifest.json");
     bakeProducts(ProductContext{cl, job, env, dir, stage}, run, m);

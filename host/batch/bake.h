@@ -9,6 +9,7 @@
 #include "batch/job_schema.h"
 #include "gpu/opencl_runtime.h"
 #include "batch/up_to_date.h"
+#include "stages/environment.h"
 
 namespace envbake {
 
@@ -28,5 +29,17 @@ using ProgressFn = std::function<void(const std::string& job, const std::string&
 // Never throws for a job's own failure: the result says what went wrong.
 JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress = {},
                   const BakeRunOptions& run = {});
+
+// The same with the job's environment from `read` (one read ahead, on another thread, while the device started);
+// what read throws fails the job as a failure to read it here would.
+using EnvironmentReader = std::function<Environment()>;
+JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress,
+                  const BakeRunOptions& run, const EnvironmentReader& read);
+
+// The environment of a job whose input is a file, read without a device (a procedural input is made on one).
+Environment readFileEnvironment(const Job& job);
+
+// The kernel files a job's bake builds programs of, in the order it first needs them (ClRuntime::buildProgramsAhead).
+std::vector<std::string> kernelFilesFor(const Job& job);
 
 }  // namespace envbake

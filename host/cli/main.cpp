@@ -15,6 +15,9 @@
 #include <sstream>
 #include <mutex>
 #include <thread>
+#include <future>
+#include <optional>
+#include <exception>
 
 #include <malloc.h>
 #include <unistd.h>
@@ -191,14 +194,47 @@ int selectJobs(const JobFile& file, const std::string& jobFile, const BakeOption
   return kExitOk;
 }
 
+// The first job's up-to-date check and, where it will bake a file, its input: made on another thread while the
+// device starts (PoCL takes tens of milliseconds), and taken by the job as if it had made them itself.
+struct ReadAhead {
+  UpToDate current;
+  std::optional<Environment> env;
+  std::exception_ptr error;  // what reading the input threw
+};
+
+std::future<ReadAhead> readAhead(const JobFile& file, const std::vector<const Job*>& jobs, const BakeOptions& opt,
+                                 const BakeRunOptions& run) {
+  if (jobs.empty()) return {};
+  return std::async(std::launch::async, [&file, &job = *jobs.front(), force = opt.force, run] {
+    ReadAhead a;
+    if (!force) a.current = upToDate(file, job, run);
+    if (a.current.yes || job.input.is_procedural) return a;
+    try {
+      a.env = readFileEnvironment(job);
+    } catch (...) {
+      a.error = std::current_exception();
+    }
+    return a;
+  });
+}
+
+// The kernel files the jobs build programs of, each once, in the order the first job to need one needs it.
+std::vector<std::string> kernelFilesOf(const std::vector<const Job*>& jobs) {
+  std::vector<std::string> files;
+  for (const Job* j : jobs)
+    for (const std::string& f : kernelFilesFor(*j))
+      if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
+  return files;
+}
+
 // The selected jobs baked by opt.jobs host threads sharing one device, each skipped when up to date (unless
 // --force). Progress goes to stderr: on a terminal one status line that follows the work, else a line a stage.
 class BatchRun {
  public:
   BatchRun(ClRuntime& cl, const JobFile& file, const std::vector<const Job*>& jobs, const BakeOptions& opt,
-           const BakeRunOptions& run)
+           const BakeRunOptions& run, std::future<ReadAhead> first)
       : cl_(cl), file_(file), jobs_(jobs), opt_(opt), run_(run), results_(jobs.size()),
-        statusLine_(!opt.verbose && !opt.quiet && isatty(2)) {}
+        statusLine_(!opt.verbose && !opt.quiet && isatty(2)), first_(std::move(first)) {}
 
   std::vector<JobResult> bakeAll() {
     std::vector<std::thread> pool;
@@ -230,7 +266,9 @@ class BatchRun {
 
   JobResult bakeOne(const Job& j, size_t index) {
     auto progressFn = [&](const std::string& name, const std::string& stage) { progress(index, name, stage); };
-    const UpToDate current = opt_.force ? UpToDate{} : upToDate(file_, j, run_);
+    std::optional<ReadAhead> ahead;
+    if (index == 1 && first_.valid()) ahead = first_.get();
+    const UpToDate current = ahead ? ahead->current : opt_.force ? UpToDate{} : upToDate(file_, j, run_);
     const std::string& why = current.reason;
     JobResult r;
     if (current.yes) {
@@ -240,7 +278,11 @@ class BatchRun {
       r.output_dir = (std::filesystem::path(file_.output_dir) / j.name).string();
       progressFn(j.name, "skipped (" + why + ")");
     } else {
-      r = bakeJob(cl_, file_, j, progressFn, run_);
+      r = bakeJob(cl_, file_, j, progressFn, run_, [&] {
+        if (ahead && ahead->error) std::rethrow_exception(ahead->error);
+        if (ahead && ahead->env) return std::move(*ahead->env);
+        return resolveEnvironment(&cl_, j.input, j.rotation_deg, j.cube_size);
+      });
       r.reason = opt_.force ? "--force" : why;
     }
     return r;
@@ -268,6 +310,7 @@ class BatchRun {
   const bool statusLine_;
   std::mutex printMutex_;
   std::atomic<size_t> next_{0}, done_{0};
+  std::future<ReadAhead> first_;
 };
 
 // The table of results on stdout.
@@ -320,6 +363,9 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
   std::vector<const Job*> jobs;
   if (selectJobs(parsed.file, jobFile, opt, jobs) != kExitOk) return kExitInvalid;
   const std::string device = opt.device.empty() ? parsed.file.device : opt.device;
+  BakeRunOptions run;
+  run.preview = opt.preview == "on";
+  std::future<ReadAhead> first = readAhead(parsed.file, jobs, opt, run);
   std::unique_ptr<ClRuntime> cl;
   try {
     cl = std::make_unique<ClRuntime>(device);
@@ -330,9 +376,8 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
   if (!opt.quiet)
     std::cerr << "envbake: device " << cl->info().name << " (" << cl->info().platform << ", " << cl->info().type
               << ")\n";
-  BakeRunOptions run;
-  run.preview = opt.preview == "on";
-  const std::vector<JobResult> results = BatchRun(*cl, parsed.file, jobs, opt, run).bakeAll();
+  cl->buildProgramsAhead(kernelFilesOf(jobs));
+  const std::vector<JobResult> results = BatchRun(*cl, parsed.file, jobs, opt, run, std::move(first)).bakeAll();
   int failed = 0;
   for (const JobResult& r : results) failed += !r.ok;
   printResults(results);

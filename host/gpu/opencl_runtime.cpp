@@ -154,7 +154,25 @@ cl::Buffer ClRuntime::buffer(cl_mem_flags flags, size_t bytes, void* host_ptr) {
   }
 }
 
+ClRuntime::~ClRuntime() {
+  if (ahead_.joinable()) ahead_.join();
+}
+
+void ClRuntime::buildProgramsAhead(std::vector<std::string> files) {
+  if (ahead_.joinable()) return;
+  ahead_ = std::thread([this, files = std::move(files)] {
+    for (const std::string& f : files) {
+      try {
+        program(f);
+      } catch (const std::exception&) {
+        // program() reports it again where the bake needs it
+      }
+    }
+  });
+}
+
 cl::Program& ClRuntime::program(const std::string& file) {
+  const std::lock_guard lock(programs_mutex_);
   if (auto it = programs_.find(file); it != programs_.end()) return it->second;
   const auto& sources = embeddedKernelSources();
   auto src = sources.find(file);

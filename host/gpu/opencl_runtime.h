@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace envbake {
@@ -36,6 +37,7 @@ class ClRuntime {
  public:
   // Throws ClError when no device matches the spec (the message lists what there is).
   explicit ClRuntime(const std::string& deviceSpec);
+  ~ClRuntime();  // waits for buildProgramsAhead's thread
 
   const DeviceInfo& info() const { return info_; }
   cl::Context& context() { return context_; }
@@ -51,8 +53,13 @@ class ClRuntime {
   }
 
   // Builds kernels/conventions.cl and kernels/inverse_trig.cl followed by kernels/<file> (cached per file). A build
-  // failure throws ClError carrying the kernel file name and the full build log.
+  // failure throws ClError carrying the kernel file name and the full build log. Thread-safe: a program another
+  // thread is building is waited for.
   cl::Program& program(const std::string& file);
+  // Builds these kernel files' programs on a thread of their own, in order, so that a bake finds them built
+  // (tens of milliseconds each on PoCL, even from the cache) while it reads and prepares its input. A failure is
+  // left for program() to report where the program is needed. Once per runtime.
+  void buildProgramsAhead(std::vector<std::string> files);
   // Builds the same prelude followed by source, reporting failures as from kernels/<file>; from the binary kept
   // by an earlier run when there is one (host/gpu/program_cache.h), and keeps this one's.
   cl::Program buildProgram(const std::string& file, const std::string& source);
@@ -75,7 +82,9 @@ class ClRuntime {
   cl::Context context_;
   cl::CommandQueue queue_;
   std::map<std::string, cl::Program> programs_;
+  std::mutex programs_mutex_;
   std::mutex device_mutex_;
+  std::thread ahead_;
 };
 
 // Runs fn, converting cl::Error to ClError with the call name.

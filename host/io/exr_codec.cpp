@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "io/exr_zip_encoder.h"
+
 namespace envbake {
 
 namespace {
@@ -134,6 +136,10 @@ bool isExr(const unsigned char* data, size_t size) {
 }
 
 std::vector<unsigned char> encodeExr(const std::string& path, const ExrImageView& v) {
+  return exrZipEncodes(v) ? encodeExrZip(v) : encodeExrThroughOpenExr(path, v);
+}
+
+std::vector<unsigned char> encodeExrThroughOpenExr(const std::string& path, const ExrImageView& v) {
   std::vector<unsigned char> bytes;
   try {
     Imf::Header header(v.width, v.height);

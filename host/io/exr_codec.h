@@ -40,8 +40,11 @@ struct ExrImage {
 
 // True when data starts with OpenEXR's magic number.
 bool isExr(const unsigned char* data, size_t size);
-// The file's bytes. Throws std::runtime_error naming path (used only in errors) and OpenEXR's reason.
+// The file's bytes: ZIP and ZIPS half and float images through host/io/exr_zip_encoder.h, the rest through OpenEXR.
+// Throws std::runtime_error naming path (used only in errors) and OpenEXR's reason.
 std::vector<unsigned char> encodeExr(const std::string& path, const ExrImageView& image);
+// The same through OpenEXR alone, whatever the compression (the tests and bench/ compare the two).
+std::vector<unsigned char> encodeExrThroughOpenExr(const std::string& path, const ExrImageView& image);
 // Every channel of the file at path. Throws std::runtime_error naming path and OpenEXR's reason.
 ExrImage readExr(const std::string& path);
 // The first three channels of readExr's order as RGB floats (one channel, or two, is read as grey into all three);

@@ -84,35 +84,97 @@ CellTables cellTables(int w, int h, int refine, int rd) {
   return c;
 }
 
-// resample_footprint over the six n x n faces: per texel the value and its measured solid angle (out), and the
-// remainder's value (outRem).
+// The source's yaw as a whole number of columns in [0, w) (the texel at world column c is the file's c + yawColumns),
+// or -1 where it is not one.
+int yawColumns(const EquirectImage& src) {
+  const double c = src.yaw_deg * src.width / 360.0, whole = std::round(c);
+  if (std::fabs(c - whole) > 1e-9) return -1;
+  return int(((long long)whole % src.width + src.width) % src.width);
+}
+
+// The source's symmetry serves (kernels/resample.cl): turned by whole columns, a quarter turn a whole number of
+// them, rows and the cube's texels mirrored onto their own kind.
+bool symmetryServes(const EquirectImage& src, int n) {
+  return yawColumns(src) >= 0 && src.width % 4 == 0 && src.height % 2 == 0 && n % 2 == 0;
+}
+
+// Image m's map of source texels (resample.cl's image_of): column si -> (mirrorCol ? w - 1 - si : si) + shift
+// (mod w), row sj -> mirrorRow ? h - 1 - sj : sj. Side images m = 0..15, polar images 16 + (0..7).
+struct ImageMap {
+  bool mirrorCol, mirrorRow;
+  int shift;
+};
+ImageMap imageMap(int m, int w) {
+  if (m < 16) return {(m & 1) != 0, (m & 2) != 0, (m >> 2) * (w / 4)};
+  const int p = m - 16;
+  return {false, (p & 1) != 0, ((p >> 1) & 3) * (w / 4)};
+}
+
+// Per world source texel s, bit m set where image m of s is a bright texel (read at the fine refinement): the
+// inverse of each image's map applied to every bright texel's world column.
+std::vector<cl_uint> fineOrbits(const std::vector<cl_uchar>& fine, int w, int h, int yawCols) {
+  std::vector<cl_uint> orbit(fine.size(), 0);
+  for (size_t t = 0; t < fine.size(); ++t) {
+    if (!fine[t]) continue;
+    const int tj = int(t / w), ti = (int(t % w) - yawCols + w) % w;
+    for (int m = 0; m < 24; ++m) {
+      const ImageMap im = imageMap(m, w);
+      const int col = ((ti - im.shift) % w + w) % w;
+      const int si = im.mirrorCol ? w - 1 - col : col, sj = im.mirrorRow ? h - 1 - tj : tj;
+      orbit[size_t(sj) * w + si] |= cl_uint(1) << m;
+    }
+  }
+  return orbit;
+}
+
+// The per-texel kernel over the six n x n faces; the symmetric one over a quadrant of +X (16 images a texel) and one
+// of +Y (8), as z = 0 and 1, in small work-groups: PoCL would otherwise pick thousands of work-items, each with a
+// kilobyte of lanes on one thread's stack.
+void enqueueFootprint(ClRuntime& cl, const cl::Kernel& k, int n, bool symmetric) {
+  if (!symmetric) {
+    cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
+    return;
+  }
+  const size_t tile = 8, side = (size_t(n / 2) + tile - 1) / tile * tile;
+  cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(side, side, 2), cl::NDRange(tile, tile, 1));
+}
+
+// resample_footprint (or resample_footprint_symmetric) over the six n x n faces: per texel the value and its
+// measured solid angle (out), and the remainder's value (outRem).
 void runFootprint(ClRuntime& cl, const EquirectImage& src, const std::vector<float>& keep,
-                  const std::vector<cl_uchar>& fine, const CellTables& c, int rd, int q, int n,
+                  const std::vector<cl_uchar>& fine, const CellTables& c, int rd, int q, int n, bool symmetric,
                   std::vector<cl_float4>& out, std::vector<cl_float4>& outRem) {
   const int w = src.width, h = src.height;
   const double yaw = src.yaw_deg * kPi / 180.0;
   out.resize(size_t(6) * n * n);
   outRem.resize(out.size());
+  const int yawCols = symmetric ? yawColumns(src) : 0;
+  const std::vector<cl_uint> orbits = symmetric ? fineOrbits(fine, w, h, yawCols) : std::vector<cl_uint>{};
   clCall([&] {
     auto input = [&](const auto& v) { return cl.buffer(CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v); };
     // The source and its keep fractions are the large buffers: used in place (a CPU device keeps no copy).
     auto inPlace = [&](const auto& v) { return cl.buffer(CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, v); };
     cl::Buffer srcBuf = inPlace(src.rgb), keepBuf = inPlace(keep);
     cl::Buffer cc = input(c.colCos), cs = input(c.colSin), rz = input(c.rowZ), rs = input(c.rowS),
-               ro = input(c.rowOmega), rod = input(c.rowOmegaDim), fineBuf = inPlace(fine);
+               ro = input(c.rowOmega), rod = input(c.rowOmegaDim);
+    cl::Buffer fineBuf = symmetric ? inPlace(orbits) : inPlace(fine);
     cl::Buffer dstBuf = cl.buffer(CL_MEM_WRITE_ONLY, out.size() * sizeof(cl_float4));
     cl::Buffer remBuf = cl.buffer(CL_MEM_WRITE_ONLY, out.size() * sizeof(cl_float4));
-    cl::Kernel k(cl.program("resample.cl"), "resample_footprint");
+    cl::Kernel k(cl.program("resample.cl"), symmetric ? "resample_footprint_symmetric" : "resample_footprint");
     int arg = 0;
     for (const cl::Buffer* b : {&srcBuf, &keepBuf, &fineBuf}) k.setArg(arg++, *b);
     for (int v : {w, h, rd, q}) k.setArg(arg++, cl_int(v));
     for (const cl::Buffer* b : {&cc, &cs, &rz, &rs, &ro, &rod}) k.setArg(arg++, *b);
-    k.setArg(arg++, cl_float(std::cos(yaw)));
-    k.setArg(arg++, cl_float(std::sin(yaw)));
+    if (symmetric) {
+      k.setArg(arg++, cl_int(yawCols));
+    } else {
+      k.setArg(arg++, cl_float(std::cos(yaw)));
+      k.setArg(arg++, cl_float(std::sin(yaw)));
+    }
     k.setArg(arg++, cl_int(n));
     k.setArg(arg++, dstBuf);
     k.setArg(arg++, remBuf);
-    cl.queue().enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(size_t(n), size_t(n), 6));
+    enqueueFootprint(cl, k, n, symmetric);
     cl.queue().enqueueReadBuffer(dstBuf, CL_TRUE, 0, out.size() * sizeof(cl_float4), out.data());
     cl.queue().enqueueReadBuffer(remBuf, CL_TRUE, 0, out.size() * sizeof(cl_float4), outRem.data());
     return 0;
@@ -140,7 +202,7 @@ double unpackFootprint(const std::vector<cl_float4>& out, const std::vector<cl_f
 }  // namespace
 
 CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std::vector<float>& keep,
-                       CubeMap& remainder, ResampleInfo* info) {
+                       CubeMap& remainder, ResampleInfo* info, FootprintSymmetry symmetry) {
   const int w = src.width, h = src.height;
   const int refine = resampleRefinement(w, n), rd = resampleDimRefinement(w, n), q = refine / rd;
   size_t fineCount = 0;
@@ -148,7 +210,8 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std
   const CellTables cells = cellTables(w, h, refine, rd);
   std::vector<cl_float4> out, outRem;
   const Stopwatch kernelTime;
-  runFootprint(cl, src, keep, fine, cells, rd, q, n, out, outRem);
+  const bool symmetric = symmetry == FootprintSymmetry::Use && symmetryServes(src, n);
+  runFootprint(cl, src, keep, fine, cells, rd, q, n, symmetric, out, outRem);
   CubeMap cube;
   const double worstArea = unpackFootprint(out, outRem, n, cube, remainder);
   if (info) {
@@ -157,6 +220,7 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int n, const std
     info->fine_texels = fineCount;
     info->max_solid_angle_error = worstArea;
     info->kernel_ms = kernelTime.ms();
+    info->symmetric = symmetric;
   }
   return cube;
 }

@@ -14,7 +14,12 @@ struct ResampleInfo {
   size_t fine_texels = 0;             // source texels read at `refine` (luminance above kFineOverMean x mean)
   double max_solid_angle_error = 0;   // max |measured texel solid angle / exact - 1| (checks the clipping)
   double kernel_ms = 0;
+  bool symmetric = false;             // by the map's symmetry: resample_footprint_symmetric
 };
+
+// Whether level 0 may use the equirect grid's symmetry (kernels/resample.cl): one texel's clipped areas serve its
+// 16 (side) or 8 (polar) images. Use takes it wherever it holds; Ignore always clips every texel (for the tests).
+enum class FootprintSymmetry { Use, Ignore };
 
 // Source texels brighter than this many times the (solid-angle-weighted) mean luminance are read at the fine
 // refinement: their misplaced area costs the most radiance. Not the bright-texel split's threshold
@@ -32,6 +37,7 @@ CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int faceSize, Re
 // The same, and alongside it the cube of the remainder: each source texel t scaled by keep[t]
 // (host/stages/bright_texels.h), integrated with the same clipped areas.
 CubeMap resampleToCube(ClRuntime& cl, const EquirectImage& src, int faceSize, const std::vector<float>& keep,
-                       CubeMap& remainder, ResampleInfo* info = nullptr);
+                       CubeMap& remainder, ResampleInfo* info = nullptr,
+                       FootprintSymmetry symmetry = FootprintSymmetry::Use);
 
 }  // namespace envbake

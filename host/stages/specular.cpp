@@ -211,7 +211,10 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
       resampleToCube(cl, img, base, split.keep, remainder, &fine);
       src.resample.kernel_ms += fine.kernel_ms;
     }
-    src.level0_method = "exact box filter: every source texel clipped against each cube texel";
+    src.level0_method = src.resample.symmetric
+                            ? "exact box filter: every source texel clipped against each cube texel, each clip "
+                              "serving the texel's images under the map's mirrors and quarter turns"
+                            : "exact box filter: every source texel clipped against each cube texel";
   }
   // 3. The remainder's pyramid, and everything on the device.
   const Stopwatch pyramidTime;
