@@ -125,3 +125,20 @@ TEST(JobSchema, TheGltfLightIsAProductThatCanBeLeftOut) {
   ASSERT_EQ(bad.errors.size(), 1u);
   EXPECT_EQ(bad.errors[0].key, "jobs[0].gltf_light.size");
 }
+
+TEST(JobSchema, TheAutoChoicesOfIrradianceFormAndContainerPixel) {
+  const ParsedJobFile p = parse(
+      "jobs:\n  - name: a\n    input: {procedural: sky}\n    irradiance: {form: auto}\n"
+      "    formats: [{format: ktx2, pixel: auto}, {format: dds, pixel: bc6h}]\n");
+  ASSERT_TRUE(p.ok()) << allErrors(p);
+  const Job& j = p.file.jobs.at(0);
+  EXPECT_EQ(j.irradiance_settings.form, IrradianceForm::Auto);
+  EXPECT_TRUE(j.formats.at(0).container.pixel_auto);
+  EXPECT_FALSE(j.formats.at(1).container.pixel_auto);
+  EXPECT_EQ(j.formats.at(1).container.pixel, GpuPixel::Bc6h);
+  EXPECT_EQ(parse("jobs:\n  - name: a\n    input: {procedural: sky}\n").file.jobs.at(0).irradiance_settings.form,
+            IrradianceForm::Both);
+  const ParsedJobFile bad = parse("jobs:\n  - name: a\n    input: {procedural: sky}\n    irradiance: {form: sh}\n");
+  EXPECT_NE(allErrors(bad).find("jobs[0].irradiance.form: 'sh' is not one of both auto sh9 cube"), std::string::npos)
+      << allErrors(bad);
+}

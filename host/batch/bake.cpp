@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -102,6 +103,21 @@ void add(Manifest& m, const char* product, const ProductResult& r) {
   for (const auto& [name, ms] : r.timings_ms) m.timings_ms[name] = ms;
 }
 
+// Each file's size, and the sizes summed per product and in all: the bytes axis of envbake chart and the storage a
+// bake costs.
+void addBytes(Manifest& m, const fs::path& dir) {
+  json byProduct = json::object();
+  std::uintmax_t total = 0;
+  for (ManifestFile& f : m.files) {
+    const std::uintmax_t b = fs::file_size(dir / f.path);
+    f.json["bytes"] = b;
+    const std::string p = f.json.value("product", "other");
+    byProduct[p] = byProduct.value(p, std::uintmax_t(0)) + b;
+    total += b;
+  }
+  m.bytes = {{"total", total}, {"by_product", byProduct}};
+}
+
 // A re-bake overwrites the files one by one: the old manifest goes first, so that no manifest ever describes a
 // mixture of old and new files, even if this bake fails half-way.
 void removeManifest(const fs::path& manifest) {
@@ -155,7 +171,7 @@ std::vector<std::string> kernelFilesFor(const Job& job) {
   if (job.dfg) files.push_back("dfg.cl");
   if (job.cdf) files.push_back("cdf.cl");
   for (const OutputFormat& f : job.formats)
-    if (isContainer(f.format) && f.container.pixel == GpuPixel::Bc6h) {
+    if (isContainer(f.format) && (f.container.pixel == GpuPixel::Bc6h || f.container.pixel_auto)) {
       files.push_back("bc6h.cl");
       break;
     }
@@ -179,6 +195,7 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
     m = manifestHeader(cl, file, job, env);
     removeManifest(dir / "manifest.json");
     bakeProducts(ProductContext{cl, job, env, dir, stage}, run, m);
+    addBytes(m, dir);
     m.timings_ms["total"] = sw.ms();
     stage("manifest");
     fs::create_directories(dir);

@@ -245,7 +245,7 @@ const std::vector<std::string> kSpecularKeys{"levels",  "min_face_size", "error_
                                              "samples", "method",        "roughness_mapping"};
 const std::vector<std::string> kDfgKeys{"size", "multiscatter"};
 const std::vector<std::string> kCdfKeys{"width", "alias", "mis_compensation"};
-const std::vector<std::string> kIrradianceKeys{"cube_size", "sh_window", "sh_max_error"};
+const std::vector<std::string> kIrradianceKeys{"cube_size", "sh_window", "sh_max_error", "form"};
 const std::vector<Engine> kNamedEngines{Engine::Filament, Engine::Gltf,  Engine::Bevy, Engine::Babylon,
                                         Engine::Unity,    Engine::Unreal, Engine::Three};
 // env is written only by the babylon preset's entry (and entries that name it).
@@ -350,7 +350,10 @@ std::optional<OutputFormat> readFormat(Reader& r, const YAML::Node& f, const std
   const bool gpu = of.format == ImageFormat::Ktx2 || of.format == ImageFormat::Dds;
   r.checkMap(f, k, formatKeys(of.format));
   if (f["pixel"] && exr) r.choice(f["pixel"], k + ".pixel", of.exr.pixel);
-  if (f["pixel"] && gpu) r.choice(f["pixel"], k + ".pixel", of.container.pixel);
+  if (f["pixel"] && gpu) {
+    if (f["pixel"].IsScalar() && f["pixel"].Scalar() == "auto") of.container.pixel_auto = true;
+    else r.choice(f["pixel"], k + ".pixel", of.container.pixel);
+  }
   if (f["supercompression"]) r.choice(f["supercompression"], k + ".supercompression", of.container.supercompression);
   if (f["compression"]) r.choice(f["compression"], k + ".compression", of.exr.compression);
   if (f["frame"]) r.choice(f["frame"], k + ".frame", of.frame);
@@ -502,6 +505,7 @@ void readIrradiance(Reader& r, const YAML::Node& ir, const std::string& k, Irrad
   if (ir["cube_size"]) r.integer(ir["cube_size"], ik + "cube_size", is.cube_size, 1, 1024);
   if (ir["sh_window"]) readShWindow(r, ir["sh_window"], ik + "sh_window", is);
   if (ir["sh_max_error"]) r.number(ir["sh_max_error"], ik + "sh_max_error", is.sh_max_error, 0.0, 10.0);
+  if (ir["form"]) r.choice(ir["form"], ik + "form", is.form);
 }
 
 void readCdf(Reader& r, const YAML::Node& c, const std::string& k, CdfSettings& cs) {

@@ -22,6 +22,9 @@ struct ExrSettings {
 struct ContainerSettings {
   GpuPixel pixel = GpuPixel::Half;
   Supercompression supercompression = Supercompression::None;  // ktx2 only
+  // pixel: auto. Per file, the fewest bytes a texel among BC6H, RGB9E5 and B10G11R11, half and float that stores every
+  // level within kPixelErrorShare of the job's error target (host/products/container_files.h); `pixel` is unused.
+  bool pixel_auto = false;
 };
 
 struct OutputFormat {
@@ -81,6 +84,7 @@ struct IrradianceSettings {
   ShWindow sh_window = ShWindow::None;
   double sh_window_cutoff = 0;  // ShWindow::Cutoff's cutoff
   double sh_max_error = 0.03;   // relRMSE of SH9 against the cube above which the manifest warns
+  IrradianceForm form = IrradianceForm::Both;
 };
 
 struct DfgSettings {

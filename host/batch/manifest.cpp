@@ -48,6 +48,7 @@ ManifestIrradiance irradianceOf(const json& s) {
   ManifestIrradiance r;
   r.cube_size = s.at("cube_size").get<int>();
   r.error_target = s.value("error_target", 0.01);
+  if (s.contains("form")) r.cube_written = s["form"].value("written", "both") != "sh9";
   if (s.contains("sh9")) {
     std::array<std::array<double, 3>, 9> e{};
     const json& E = s["sh9"].at("irradiance");
@@ -160,7 +161,8 @@ json manifestJson(const Manifest& m) {
   return json{{"format_version", m.format_version}, {"envbake_version", m.envbake_version},
               {"job", m.job},           {"input", m.input_json},
               {"device", m.device},     {"products", m.products_json},
-              {"files", files},         {"timings_ms", m.timings_ms},
+              {"files", files},         {"bytes", m.bytes.is_null() ? json::object() : m.bytes},
+              {"timings_ms", m.timings_ms},
               {"warnings", m.warnings}};
 }
 
@@ -180,6 +182,7 @@ Manifest manifestFromJson(const json& j, const std::string& path) {
     m.input = inputOf(m.input_json);
     m.device = j.value("device", json::object());
     m.products_json = j["products"];
+    m.bytes = j.value("bytes", json::object());
     const json& p = m.products_json;
     if (p.contains("specular")) m.products.specular = specularOf(p["specular"]);
     if (p.contains("irradiance")) m.products.irradiance = irradianceOf(p["irradiance"]);

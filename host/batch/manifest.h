@@ -8,7 +8,8 @@
 //             resampled_to], [scale], [envmap], width, height, yaw_deg {file_convention, rotation_deg}, stats {...}}
 //   device   {platform, name, type, version}
 //   products {specular, irradiance, dfg, cdf}: each product's numbers and the prose that says what they are
-//   files    [{path, product, format, ...}]: every file written, with what it holds
+//   files    [{path, product, format, ..., bytes}]: every file written, with what it holds and its size
+//   bytes    {total, by_product {name: bytes}}: the sizes summed
 //   timings_ms, warnings
 // The typed fields below are what programs read; each section's `json` is the section as written, prose included,
 // so that the writer emits exactly what the products described.
@@ -66,6 +67,7 @@ struct ManifestIrradiance {
   int cube_size = 0;
   double error_target = 0.01;
   std::optional<std::array<std::array<double, 3>, 9>> sh9_irradiance;  // E_lm, when SH9 was baked
+  bool cube_written = true;  // false when irradiance.form wrote SH9 alone (form.written)
 };
 
 struct ManifestDfg {
@@ -104,8 +106,8 @@ struct Manifest {
   std::vector<ManifestFile> files;
   std::vector<std::string> warnings;
 
-  // As written, in order: job, input, device, products (name -> section), timings_ms.
-  nlohmann::ordered_json job, input_json, device, products_json, timings_ms;
+  // As written, in order: job, input, device, products (name -> section), bytes, timings_ms.
+  nlohmann::ordered_json job, input_json, device, products_json, bytes, timings_ms;
 };
 
 // The JSON of the procedural spec and its inverse (one pair, so that they cannot drift).

@@ -31,6 +31,9 @@ enum class ProceduralKind { Sky, Constant, Point };
 enum class SpecularMethod { Auto, Fis, Quadrature };
 // Cutoff: a Hann window at IrradianceSettings::sh_window_cutoff (written as a number in job files).
 enum class ShWindow { None, Auto, Cutoff };
+// Which files hold the irradiance: both (the cube and sh9.txt), SH9 alone, the cube alone, or auto: SH9 alone when its
+// measured error against the cube is within the job's error_target, else the cube alone.
+enum class IrradianceForm { Both, Auto, Sh9, Cube };
 
 template <class E>
 using EnumEntry = std::pair<E, const char*>;
@@ -125,6 +128,13 @@ template <>
 struct EnumNames<ShWindow> {
   static constexpr std::array<EnumEntry<ShWindow>, 3> entries{
       {{ShWindow::None, "none"}, {ShWindow::Auto, "auto"}, {ShWindow::Cutoff, "cutoff"}}};
+};
+
+template <>
+struct EnumNames<IrradianceForm> {
+  using F = IrradianceForm;
+  static constexpr std::array<EnumEntry<F>, 4> entries{
+      {{F::Both, "both"}, {F::Auto, "auto"}, {F::Sh9, "sh9"}, {F::Cube, "cube"}}};
 };
 
 template <class E>

@@ -24,7 +24,8 @@ json formatsJson(const std::vector<OutputFormat>& formats) {
   for (size_t i = 0; i < formats.size(); ++i) {
     const OutputFormat& o = formats[i];
     if (o.format == ImageFormat::Ktx2 || o.format == ImageFormat::Dds)
-      f[i].update({{"gpu_pixel", name(o.container.pixel)}, {"supercompression", name(o.container.supercompression)}});
+      f[i].update({{"gpu_pixel", o.container.pixel_auto ? "auto" : name(o.container.pixel)},
+                   {"supercompression", name(o.container.supercompression)}});
     if (o.engine != Engine::None) f[i]["engine"] = name(o.engine);
     if (o.frame != CubeFrame::Envbake) f[i]["frame"] = name(o.frame);
     if (!o.path.empty()) f[i]["path"] = o.path;
@@ -55,6 +56,8 @@ json productSettingsJson(const Job& job) {
   const RoughnessMapping m = job.specular_settings.roughness_mapping;
   if (job.specular && m != RoughnessMapping::Envbake) j["specular"]["roughness_mapping"] = name(m);
   if (!job.gltf_light) j["gltf_light"] = false;  // only when off, for the same reason
+  if (job.irradiance && job.irradiance_settings.form != IrradianceForm::Both)
+    j["irradiance"]["form"] = name(job.irradiance_settings.form);
   return j;
 }
 
@@ -62,7 +65,8 @@ json settingsJson(const Job& job) {
   json s{{"input", job.input.is_procedural ? proceduralJson(job.input.procedural)
                                            : json{{"layout", name(job.input.layout)}, {"scale", job.input.scale}}},
          {"rotation_deg", job.rotation_deg},
-         {"cube_size", job.cube_size}};
+         // auto sizes by content since 0.3 (host/stages/cube_size_by_content.h): older auto bakes re-bake
+         {"cube_size", job.cube_size > 0 ? json(job.cube_size) : json("by_content")}};
   s.update(productSettingsJson(job));
   s["formats"] = formatsJson(job.formats);
   return s;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 
 #include "batch/path_template.h"
 #include "core/conventions.h"
@@ -99,6 +101,36 @@ json writeContainer(const ProductContext& cx, const OutputFormat& f, const std::
   return e;
 }
 
+// The level-by-level storage error of a packed texture, against the levels in envbake's frame.
+double worstStorageError(const Packed& p, const std::vector<ContainerLevel>& levels, CubeFrame frame) {
+  double worst = 0;
+  for (size_t k = 0; k < levels.size(); ++k)
+    worst = std::max(worst, storageError(decodedLevel(p.texture, int(k), frame), *levels[k].cube).rel_rmse);
+  return worst;
+}
+
+// pixel: auto for a cube texture (the header says the rule). t.pixel is set to the choice; trials says why.
+Packed packLeanest(ClRuntime& cl, GpuTexture t, const std::vector<std::vector<const float*>>& images,
+                   const std::vector<ContainerLevel>& levels, CubeFrame frame, double limit, json& trials) {
+  const std::vector<std::vector<GpuPixel>> tiers{
+      {GpuPixel::Bc6h}, {GpuPixel::Rgb9e5, GpuPixel::B10g11r11}, {GpuPixel::Half}, {GpuPixel::Float}};
+  trials = json::array();
+  for (const std::vector<GpuPixel>& tier : tiers) {
+    std::optional<Packed> best;
+    double bestError = INFINITY;
+    for (GpuPixel px : tier) {
+      t.pixel = px;
+      Packed p = pack(cl, t, images);
+      const double e = worstStorageError(p, levels, frame);
+      trials.push_back({{"pixel", name(px)}, {"image_bytes", fileBytes(p.texture)}, {"worst_level_rel_rmse", e},
+                        {"clamped_values", p.clamped_values}});
+      if (e < bestError) bestError = e, best = std::move(p);
+    }
+    if (bestError <= limit || tier.front() == GpuPixel::Float) return std::move(*best);
+  }
+  throw std::logic_error("packLeanest: no tier");  // float ends the list
+}
+
 std::string containerPath(const ProductContext& cx, const OutputFormat& f, const std::string& product) {
   return expandPath(f.path.empty() ? defaultPathTemplate(product, true) : f.path,
                     {cx.job.name, product, 0, "", name(f.format)});
@@ -124,9 +156,18 @@ void writeCubeContainers(const ProductContext& cx, const std::string& product, c
     }
     GpuTexture t;
     t.pixel = f.container.pixel, t.width = t.height = levels[0].cube->size, t.faces = 6;
-    const Packed p = pack(cx.cl, t, images);
+    const double limit = kPixelErrorShare * cx.job.specular_settings.error_target;
+    json trials;
+    const Packed p = f.container.pixel_auto ? packLeanest(cx.cl, t, images, levels, f.frame, limit, trials)
+                                            : pack(cx.cl, t, images);
+    t.pixel = p.texture.pixel;
     json e = writeContainer(cx, f, containerPath(cx, f, product), p);
     e["product"] = product;
+    if (f.container.pixel_auto)
+      e["pixel_choice"] = {{"requested", "auto"}, {"error_limit", limit}, {"share_of_target", kPixelErrorShare},
+                           {"trials", trials},
+                           {"rule", "the fewest bytes a texel whose worst level, decoded, is within error_limit "
+                                    "(luminance relRMSE against the floats; host/products/container_files.h)"}};
     json info = json::array();
     for (size_t k = 0; k < levels.size(); ++k) {
       info.push_back(levels[k].info);
@@ -146,9 +187,15 @@ void writeDfgContainers(const ProductContext& cx, int size, const std::vector<fl
   for (const OutputFormat& f : cx.job.formats) {
     if (f.format != ImageFormat::Ktx2) continue;
     GpuTexture t;
-    t.pixel = f.container.pixel, t.width = t.height = size, t.faces = 1;
-    const Packed p = pack(cx.cl, t, {{rgb.data()}});
+    t.pixel = f.container.pixel_auto ? GpuPixel::Half : f.container.pixel, t.width = t.height = size, t.faces = 1;
+    Packed p = pack(cx.cl, t, {{rgb.data()}});
+    if (f.container.pixel_auto && maxAbsError(p.texture, rgb) > kPixelErrorShare * 1e-3) {
+      t.pixel = GpuPixel::Float;
+      p = pack(cx.cl, t, {{rgb.data()}});
+    }
     json e = writeContainer(cx, f, containerPath(cx, f, "dfg"), p);
+    if (f.container.pixel_auto)
+      e["pixel_choice"] = {{"requested", "auto"}, {"error_limit_abs", kPixelErrorShare * 1e-3}};
     e["product"] = "dfg";
     e["channels"] = "RG (B = 0, A = 1)";
     e["storage_max_abs"] = maxAbsError(p.texture, rgb);

@@ -2,6 +2,12 @@
 // every level and face, packed into the format's pixel (host/io/gpu_pixels.h) or BC6H-encoded on the device
 // (host/stages/bc6h_encode.h), in the format's frame (host/io/cube_orientation.h), at its path
 // (host/batch/path_template.h); and the DFG LUT as a 2D KTX2. Each file's manifest entry says what it holds.
+//
+// pixel: auto tries the pixels by bytes a texel, BC6H (1), RGB9E5 and B10G11R11 (4), half (8) and float (16), and
+// keeps the first that stores every level within kPixelErrorShare of the job's error target: the luminance relRMSE of
+// the level decoded again against the floats (host/products/storage_error.h), which includes any clamping. Of two
+// pixels of the same size, the one with the smaller error. The manifest entry lists every pixel tried (pixel_choice).
+// The DFG table, whose target is 1e-3 absolute, tries half and then float against kPixelErrorShare x 1e-3.
 #pragma once
 #include <vector>
 
@@ -9,6 +15,9 @@
 #include "products/product.h"
 
 namespace envbake {
+
+// The share of the error target a pixel: auto file's storage may take; the level's own error keeps the rest.
+constexpr double kPixelErrorShare = 0.25;
 
 struct ContainerLevel {
   const CubeMap* cube = nullptr;

@@ -53,8 +53,33 @@ json sh9Json(const IrradianceSettings& is, const IrradianceResult& ir) {
           {"window", windowJson(is, ir)}};
 }
 
-json sectionJson(const IrradianceSettings& is, const IrradianceResult& ir) {
+// Which files hold the irradiance (irradiance.form), and why.
+struct FormChoice {
+  bool sh9 = true, cube = true;
+  std::string why;
+};
+
+FormChoice chooseForm(IrradianceForm form, const ShError& e, double target) {
+  switch (form) {
+    case IrradianceForm::Both: return {true, true, "both asked for"};
+    case IrradianceForm::Sh9: return {true, false, "sh9 asked for"};
+    case IrradianceForm::Cube: return {false, true, "cube asked for"};
+    case IrradianceForm::Auto: break;
+  }
+  char why[160];
+  const bool fits = e.rel_rmse <= target;
+  std::snprintf(why, sizeof why, "auto: SH9 is %.3g%% off the cube (relRMSE), %s the error target %.3g%%",
+                100 * e.rel_rmse, fits ? "within" : "above", 100 * target);
+  return {fits, !fits, why};
+}
+
+json formJson(IrradianceForm form, const FormChoice& c) {
+  return {{"requested", name(form)}, {"written", c.sh9 && c.cube ? "both" : c.sh9 ? "sh9" : "cube"}, {"why", c.why}};
+}
+
+json sectionJson(const IrradianceSettings& is, const IrradianceResult& ir, const FormChoice& form) {
   return {{"cube_size", ir.cube.size},
+          {"form", formJson(is.form, form)},
           {"texel_value", "(1/pi) integral L(l) max(0, n.l) dl (docs/conventions.md)"},
           {"method", "GGX prefiltering at alpha 1 (the cosine lobe): exact bright texels + quadrature over every "
                      "texel of a 32^2-per-face level of the remainder"},
@@ -115,18 +140,23 @@ IrradianceProduct bakeIrradianceProduct(const ProductContext& cx, const Specular
   const IrradianceResult& ir = out.baked;
   requireFinite(ir.cube.rgb, "the irradiance cube");
   out.result.timings_ms.push_back({"irradiance", sw.lapMs()});
+  const FormChoice form = chooseForm(is.form, ir.sh_error, cx.job.specular_settings.error_target);
   std::filesystem::create_directories(cx.dir / "irradiance");
   json files = json::array();
-  writeCubeProduct(cx.dir, {cx.job.name, "irradiance", 0}, ir.cube, cx.job.formats, {{"product", "irradiance"}}, files,
-                   out.result.warnings);
-  const std::string source = cx.job.input.is_procedural ? std::string("a procedural map") : cx.job.input.path;
-  writeTextAtomically((cx.dir / "irradiance/sh9.txt").string(), sh9Text(source, ir));
-  files.push_back({{"path", "irradiance/sh9.txt"}, {"product", "irradiance"}, {"format", "text"},
-                   {"encoding", "SH9 radiance and irradiance coefficients, one basis function a line"}});
+  if (form.cube)
+    writeCubeProduct(cx.dir, {cx.job.name, "irradiance", 0}, ir.cube, cx.job.formats, {{"product", "irradiance"}},
+                     files, out.result.warnings);
+  if (form.sh9) {
+    const std::string source = cx.job.input.is_procedural ? std::string("a procedural map") : cx.job.input.path;
+    writeTextAtomically((cx.dir / "irradiance/sh9.txt").string(), sh9Text(source, ir));
+    files.push_back({{"path", "irradiance/sh9.txt"}, {"product", "irradiance"}, {"format", "text"},
+                     {"encoding", "SH9 radiance and irradiance coefficients, one basis function a line"}});
+  }
   out.result.addFiles(files);
-  writeCubeContainers(cx, "irradiance", {{&ir.cube, {{"level", 0}, {"face_size", ir.cube.size}}}}, out.result);
-  out.result.section = sectionJson(is, ir);
-  warnShError(is, ir, out.result.warnings);
+  if (form.cube)
+    writeCubeContainers(cx, "irradiance", {{&ir.cube, {{"level", 0}, {"face_size", ir.cube.size}}}}, out.result);
+  out.result.section = sectionJson(is, ir, form);
+  if (form.sh9) warnShError(is, ir, out.result.warnings);
   out.result.timings_ms.push_back({"irradiance_write", sw.lapMs()});
   return out;
 }

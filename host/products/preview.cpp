@@ -6,62 +6,19 @@
 #include <stdexcept>
 
 #include "core/conventions.h"
+#include "core/cube_sampling.h"
 #include "io/image_writers.h"
 
 namespace envbake {
 
 namespace {
 
-struct Rgb3 {
-  double r = 0, g = 0, b = 0;
-};
-Rgb3 operator+(Rgb3 a, Rgb3 b) { return {a.r + b.r, a.g + b.g, a.b + b.b}; }
-Rgb3 operator*(double s, Rgb3 c) { return {s * c.r, s * c.g, s * c.b}; }
-
 double finiteOrZero(float v) { return std::isfinite(v) ? double(v) : 0.0; }
-
-// ---- cube lookups ----------------------------------------------------------------------------------------------
-
-Rgb3 texel(const CubeMap& c, int face, int i, int j) {
-  const float* t = c.at(face, i, j);
-  return {finiteOrZero(t[0]), finiteOrZero(t[1]), finiteOrZero(t[2])};
-}
-
-int texelIndexOf(double a, int n) { return std::clamp(int(std::floor((a + 1.0) * 0.5 * n)), 0, n - 1); }
-
-// Texel (i, j) of `face` where i or j lies one step beyond the face: the texel of the neighbouring face that the
-// direction of its centre falls on.
-Rgb3 texelAcrossEdge(const CubeMap& c, int face, int i, int j) {
-  const int n = c.size;
-  const FaceCoord f = directionToFace(cubeDirection(face, texelCoord(i, n), texelCoord(j, n)));
-  return texel(c, f.face, texelIndexOf(f.a, n), texelIndexOf(f.b, n));
-}
-
-Rgb3 tap(const CubeMap& c, int face, int i, int j) {
-  const int n = c.size;
-  if (i >= 0 && i < n && j >= 0 && j < n) return texel(c, face, i, j);
-  return texelAcrossEdge(c, face, i, j);
-}
-
-// Bilinear within the face d falls on, at the cube's own face size.
-Rgb3 sampleCube(const CubeMap& c, Vec3 d) {
-  const FaceCoord f = directionToFace(d);
-  const int n = c.size;
-  const double s = (f.a + 1.0) * 0.5 * n - 0.5, t = (f.b + 1.0) * 0.5 * n - 0.5;
-  const int i0 = int(std::floor(s)), j0 = int(std::floor(t));
-  const double fs = s - i0, ft = t - j0;
-  const bool inside = i0 >= 0 && j0 >= 0 && i0 + 1 < n && j0 + 1 < n;  // all four taps on this face
-  const Rgb3 t00 = inside ? texel(c, f.face, i0, j0) : tap(c, f.face, i0, j0);
-  const Rgb3 t10 = inside ? texel(c, f.face, i0 + 1, j0) : tap(c, f.face, i0 + 1, j0);
-  const Rgb3 t01 = inside ? texel(c, f.face, i0, j0 + 1) : tap(c, f.face, i0, j0 + 1);
-  const Rgb3 t11 = inside ? texel(c, f.face, i0 + 1, j0 + 1) : tap(c, f.face, i0 + 1, j0 + 1);
-  return (1 - ft) * ((1 - fs) * t00 + fs * t10) + ft * ((1 - fs) * t01 + fs * t11);
-}
 
 // ---- exposure ---------------------------------------------------------------------------------------------------
 
 double texelLuminance(const CubeMap& c, int face, int i, int j) {
-  const Rgb3 t = texel(c, face, i, j);
+  const Rgb3 t = cubeTexel(c, face, i, j);
   return std::max(0.0, luminance(t.r, t.g, t.b));
 }
 

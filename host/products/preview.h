@@ -13,11 +13,7 @@
 // Thumbnails follow docs/conventions.md: pixel (i, j) of a W x H tile looks along equirectDirection((i + 0.5) / W,
 // (j + 0.5) / H), so the centre column looks along +X, three quarters across along +Z, and row 0 is +Y.
 //
-// Cube lookups (every level at its own face size) are bilinear within the face the direction falls on: texel
-// coordinates s = (a + 1) N / 2 - 0.5, t = (b + 1) N / 2 - 0.5 and the four nearest texel centres. A tap that
-// falls beyond the face's edge (the outer half texel) reads the texel of the neighbouring face that its centre's
-// direction falls on, so a bilinear read blends across a seam instead of clamping (host/stages/cube_pyramid.h does the
-// same with a border ring). Non-finite texels read as 0.
+// Cube lookups (every level at its own face size) are seamless bilinear reads (host/core/cube_sampling.h).
 //
 // Spheres: an orthographic camera on +Z looking along -Z (v = (0, 0, 1), +X right, +Y up). Pixel centre (x, y) in
 // [-1, 1]^2 with x^2 + y^2 <= 1 has normal n = (x, y, sqrt(1 - x^2 - y^2)), and R = reflect(-v, n) = 2 (n.v) n - v.

@@ -3,7 +3,9 @@
 // mapping did not clamp the roughness to [0, 1].
 #include "products/specular_product.h"
 
+#include <algorithm>
 #include <mutex>
+#include <optional>
 
 #include "io/cube_writer.h"
 #include "products/container_files.h"
@@ -52,10 +54,27 @@ json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain&
   return j;
 }
 
-json cubeSizeJson(const ProductContext& cx) {
-  json j{{"face_size", cx.env.cube_size},
-         {"requested", cx.job.cube_size > 0 ? json(cx.job.cube_size) : json("auto")}};
-  if (cx.env.cube_size_rule != CubeSizeRule::Requested) j["rule"] = cubeSizeRuleText(cx.env);
+json contentJson(const CubeSizeChoice& c) {
+  auto list = [](const std::vector<CubeSizeTrial>& ts) {
+    json a = json::array();
+    for (const CubeSizeTrial& t : ts) a.push_back({{"face_size", t.face_size}, {"rel_rmse", t.rel_rmse}});
+    return a;
+  };
+  return {{"cap", c.cap}, {"min_face_size", c.min_size}, {"error_limit", c.limit},
+          {"error_share_of_target", kCubeSizeErrorShare}, {"level0_trials", list(c.trials)},
+          {"small_level_trials", list(c.tail_trials)},
+          {"rule", "the smallest power of two N whose level 0, read with seamless bilinear filtering at the cap's "
+                   "texel centres, is within error_limit (luminance relRMSE) of the cap's, and every size between too "
+                   "(level0_trials); then doubled until every level whose face at the cap is 32 or less is within "
+                   "error_limit of that level baked at the cap's size (small_level_trials). The chain keeps the cap's "
+                   "level count (host/stages/cube_size_by_content.h)"},
+          {"ms", c.ms}};
+}
+
+json cubeSizeJson(const ProductContext& cx, const CubeSizeChoice& choice, int n0) {
+  json j{{"face_size", n0}, {"requested", cx.job.cube_size > 0 ? json(cx.job.cube_size) : json("auto")}};
+  if (cx.env.cube_size_rule != CubeSizeRule::Requested) j["cap_rule"] = cubeSizeRuleText(cx.env);
+  if (choice.face_size > 0) j["by_content"] = contentJson(choice);
   return j;
 }
 
@@ -79,11 +98,13 @@ json mappingJson(RoughnessMapping m, int n0) {
   return j;
 }
 
-json sectionJson(const ProductContext& cx, const SpecularChain& chain, const json& levels) {
+json sectionJson(const ProductContext& cx, const CubeSizeChoice& choice, const SpecularChain& chain,
+                 const json& levels) {
   const RoughnessMapping m = cx.job.specular_settings.roughness_mapping;
-  return {{"cube_size", cubeSizeJson(cx)},
+  const int n0 = chain.levels.front().plan.face_size;
+  return {{"cube_size", cubeSizeJson(cx, choice, n0)},
           {"level_count", chain.levels.size()},
-          {"roughness_mapping", mappingJson(m, cx.env.cube_size)},
+          {"roughness_mapping", mappingJson(m, n0)},
           {"texel_value", "split-sum GGX prefiltered radiance with n = v = R (docs/conventions.md)"},
           {"error_target", cx.job.specular_settings.error_target},
           {"bright_texels", brightJson(chain.bright)},
@@ -105,26 +126,42 @@ void warnLevelCount(const SpecularChain& chain, RoughnessMapping m, int n0, std:
                        std::to_string(expected) + " (set specular.levels: " + std::to_string(expected) + ")");
 }
 
+// cube_size: auto sizes level 0 by the map's content (host/stages/cube_size_by_content.h) below the cap, keeping the
+// cap's level count (its roughness steps), so the search goes no lower than a last level of one texel; a full chain
+// (min_face_size 1, as Babylon and Unreal sample) follows the size down to 1. A size the job gives is not searched.
+std::optional<CubeSizeSearch> contentSearch(const ProductContext& cx, int capCount) {
+  if (cx.env.cube_size_rule == CubeSizeRule::Requested) return std::nullopt;
+  const SpecularSettings& s = cx.job.specular_settings;
+  const bool fullChain = s.levels == 0 && s.min_face_size == 1;
+  return CubeSizeSearch{fullChain ? 1 : 1 << std::min(capCount - 1, 30), kCubeSizeErrorShare * s.error_target};
+}
+
 }  // namespace
 
 SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
   SpecularProduct out;
   const SpecularSettings& s = cx.job.specular_settings;
-  const int n0 = cx.env.cube_size;
+  const int cap = cx.env.cube_size;
   Stopwatch sw;
   cx.say("specular");
   {
     std::lock_guard lock(cx.cl.deviceMutex());
     const CubeMap* cube = cx.env.inputCube();
-    const int count = s.levels > 0 ? s.levels : specularLevelCount(n0, s.min_face_size);
-    const int base = narrowLobeBaseSize(s, n0, count, sourceFaceSize(cx.env.image, cube));
-    out.source = prepareSpecularSource(cx.cl, cx.env.image, n0, brightThresholdOverMean(), maxBrightTexels(), cube,
-                                       base);
-    out.chain = bakeSpecularChain(cx.cl, out.source, s);
+    const int count = s.levels > 0 ? s.levels : specularLevelCount(cap, s.min_face_size);
+    const std::optional<CubeSizeSearch> search = contentSearch(cx, count);
+    const int face = sourceFaceSize(cx.env.image, cube);
+    int base = narrowLobeBaseSize(s, cap, count, face);
+    if (search) base = std::max(base, narrowLobeBaseSize(s, search->min_size, count, face));
+    out.source = prepareSpecularSource(cx.cl, cx.env.image, cap, brightThresholdOverMean(), maxBrightTexels(), cube,
+                                       base, search ? &*search : nullptr);
+    out.chain = bakeSpecularChain(cx.cl, out.source, contentChainSettings(s, count, cap, out.source.n0));
+    if (search) sizeChainByContent(cx.cl, s, count, cap, out.source, out.chain);
     integrateLevel0(cx.cl, out.source, out.chain);
+    out.size_choice = out.source.size_choice;
     // What the irradiance product reads of it, and no more: the finer pyramid levels are freed before the writing.
     out.source = pyramidTail(cx.cl, out.source, kIrradianceQuadratureFace);
   }
+  const int n0 = out.chain.levels.front().plan.face_size;
   out.result.timings_ms.push_back({"specular", sw.lapMs()});
   warnLevelCount(out.chain, s.roughness_mapping, n0, out.result.warnings);
   cx.say("write");
@@ -144,7 +181,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
                                           {"roughness", lv.plan.roughness}, {"alpha", lv.plan.alpha}}});
   writeCubeContainers(cx, "specular", containerLevels, out.result);
   out.result.timings_ms.push_back({"write", sw.lapMs()});
-  out.result.section = sectionJson(cx, out.chain, levels);
+  out.result.section = sectionJson(cx, out.size_choice, out.chain, levels);
   return out;
 }
 

@@ -11,6 +11,7 @@ struct SpecularProduct {
   ProductResult result;
   SpecularSource source;  // what the irradiance product reuses of the prepared source (pyramidTail at 32)
   SpecularChain chain;    // the levels, which the preview shows
+  CubeSizeChoice size_choice;  // cube_size: auto by content (face_size 0 when the job gave the size)
 };
 
 SpecularProduct bakeSpecularProduct(const ProductContext& cx);

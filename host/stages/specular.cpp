@@ -150,6 +150,14 @@ int remainderCubeSize(int inputSize, int n0, int base) {
   return nb;
 }
 
+// cube_size: auto by content: level 0 at the size the map needs, from the cap's (which src holds).
+void cutLevel0ToContent(const CubeSizeSearch& search, SpecularSource& src) {
+  src.size_choice = chooseCubeSizeByContent(src.level0, search.min_size, search.limit);
+  if (src.size_choice.face_size == src.n0) return;
+  src.cap_level0 = std::move(src.level0);
+  cutLevel0(src, src.size_choice.face_size);
+}
+
 // A bright texel's angular half-diagonal, about |du + dv| (kernels/specular.cl bright_sum's rho).
 float brightRho(const BrightTexel& b) {
   return float(std::max(glm::length(b.du + b.dv), glm::length(b.du - b.dv)));
@@ -177,7 +185,8 @@ std::vector<float> brightLaneTable(const std::vector<BrightTexel>& texels, int& 
 }  // namespace
 
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int n0, double thresholdOverMean,
-                                     size_t maxBright, const CubeMap* native, int minBase) {
+                                     size_t maxBright, const CubeMap* native, int minBase,
+                                     const CubeSizeSearch* search) {
   SpecularSource src;
   src.n0 = n0;
   const bool cube = native && native->size > 0;
@@ -216,6 +225,7 @@ SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, in
                               "serving the texel's images under the map's mirrors and quarter turns"
                             : "exact box filter: every source texel clipped against each cube texel";
   }
+  if (search) cutLevel0ToContent(*search, src);
   // 3. The remainder's pyramid, and everything on the device.
   const Stopwatch pyramidTime;
   const CubePyramid pyr = buildCubePyramid(remainder);
@@ -419,6 +429,16 @@ CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelP
   });
 }
 
+void cutLevel0(SpecularSource& src, int n) {
+  const int cap = src.cap_level0.size;
+  src.level0 = n == cap ? src.cap_level0 : downsampleCube(src.cap_level0, n);
+  src.n0 = src.size_choice.face_size = n;
+  const char* cut = "; at the cap, then box-filtered";
+  if (const size_t at = src.level0_method.find(cut); at != std::string::npos) src.level0_method.erase(at);
+  if (n < cap)
+    src.level0_method += cut + (" from " + std::to_string(cap) + "^2 (exact: its texels nest)");
+}
+
 SpecularSource pyramidTail(ClRuntime& cl, const SpecularSource& src, int faceSize) {
   const auto at = std::find(src.pyramid_sizes.begin(), src.pyramid_sizes.end(), faceSize);
   if (at == src.pyramid_sizes.end()) return {};
@@ -474,6 +494,52 @@ SpecularChain bakeSpecularChain(ClRuntime& cl, SpecularSource& src, const Specul
     chain.levels.push_back(std::move(lv));
   }
   return chain;
+}
+
+// The settings the chain is baked with: the cap's level count kept at a smaller size.
+SpecularSettings contentChainSettings(const SpecularSettings& s, int capCount, int cap, int n0) {
+  SpecularSettings c = s;
+  if (n0 < cap && !(s.levels == 0 && s.min_face_size == 1)) c.levels = capCount;
+  return c;
+}
+
+namespace {
+
+// Levels whose faces at the cap are this small or smaller are baked at the cap's sizes too and compared: a rough
+// level on a small face is what a smaller cube costs most. An overcast sky (tests/cube_size_by_content_test.cpp, cap
+// 128, 5 levels) whose level 0 passed at 16: its small levels were 3.5% off at 16, 1.1% at 32 and 0.31% at 64, where
+// level 0 was 0.11% off and level 1, the one level not checked, 0.03%. Above this size level 0's trial stands for a
+// level.
+constexpr int kTailCheckFace = 32;
+
+// The worst of the chain's small levels against the same levels baked at the cap's face sizes.
+double tailError(ClRuntime& cl, const SpecularSource& src, const SpecularChain& chain, int cap,
+                 const SpecularSettings& s) {
+  const int count = int(chain.levels.size());
+  const std::vector<LevelPlan> capPlans = planSpecularLevels(cap, count, src.pyramid_sizes.front(), src.bright, s);
+  double worst = 0;
+  for (int k = 1; k < count; ++k)
+    if (capPlans[size_t(k)].face_size <= kTailCheckFace)
+      worst = std::max(worst, magnificationError(chain.levels[size_t(k)].cube,
+                                                 bakeSpecularLevel(cl, src, capPlans[size_t(k)])));
+  return worst;
+}
+
+}  // namespace
+
+// cube_size: auto, second half: the chain at the size level 0 chose, its small levels checked, the size doubled (and
+// the chain baked again) until they pass or the size is the cap's.
+void sizeChainByContent(ClRuntime& cl, const SpecularSettings& s, int count, int cap, SpecularSource& src,
+                        SpecularChain& chain) {
+  while (src.n0 < cap) {
+    const SpecularSettings cs = contentChainSettings(s, count, cap, src.n0);
+    const double e = tailError(cl, src, chain, cap, cs);
+    src.size_choice.tail_trials.push_back({src.n0, e});
+    if (e <= src.size_choice.limit) break;
+    cutLevel0(src, src.n0 * 2);
+    chain = bakeSpecularChain(cl, src, contentChainSettings(s, count, cap, src.n0));
+  }
+  src.cap_level0 = CubeMap();
 }
 
 }  // namespace envbake

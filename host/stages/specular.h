@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "stages/bright_texels.h"
+#include "stages/cube_size_by_content.h"
 #include "core/cube_map.h"
 #include "core/equirect_image.h"
 #include "gpu/opencl_runtime.h"
@@ -56,6 +57,8 @@ struct SpecularSource {
   cl::Buffer bright_lane_table;
   int bright_lanes = 0;
   std::string level0_method;  // how level 0 was made, in words
+  CubeSizeChoice size_choice;   // cube_size: auto by content (face_size 0 when the size was given)
+  CubeMap cap_level0;           // level 0 at the cap while the content search may still raise the size
   bool base_at_source = false;  // the base's texels are as fine as the source's (no finer base is taken from it)
   // An equirect source whose base is at its resolution, on the device as its own texels: the remainder (radiance
   // times keep, rgb per texel) and the yaw. FIS reads it where a lobe is narrower than a texel (kernels/specular.cl
@@ -69,8 +72,20 @@ inline int sourceFaceSize(const EquirectImage& img, const CubeMap* native) {
   return native && native->size > 0 ? native->size : img.width / 4;
 }
 // minBase: the remainder base's face size at least (narrowLobeBaseSize, host/stages/specular_plan.h); 0: remainderBaseSize.
+// search: cubeSize is the cap, and level 0 is cut to the size the map's content needs
+// (host/stages/cube_size_by_content.h); src.n0 is that size. The remainder's base stays the cap's.
 SpecularSource prepareSpecularSource(ClRuntime& cl, const EquirectImage& img, int cubeSize, double thresholdOverMean,
-                                     size_t maxBright, const CubeMap* native = nullptr, int minBase = 0);
+                                     size_t maxBright, const CubeMap* native = nullptr, int minBase = 0,
+                                     const CubeSizeSearch* search = nullptr);
+// cube_size: auto (host/stages/cube_size_by_content.h). The settings a chain of a content-sized cube is baked with:
+// the cap's level count kept at a smaller size n0, except for a full chain (min_face_size 1), which follows it.
+SpecularSettings contentChainSettings(const SpecularSettings& s, int capCount, int cap, int n0);
+// The second half of the search: the chain at the size level 0 chose, its small levels checked against the same
+// levels baked at the cap's sizes, the size doubled (and the chain baked again) until they pass or it is the cap.
+void sizeChainByContent(ClRuntime& cl, const SpecularSettings& s, int count, int cap, SpecularSource& src,
+                        SpecularChain& chain);
+// Level 0 at face size n (a power of two not above the cap), cut from src.cap_level0; src.n0 becomes n.
+void cutLevel0(SpecularSource& src, int n);
 CubeMap bakeSpecularLevel(ClRuntime& cl, const SpecularSource& src, const LevelPlan& plan, double* kernelMs = nullptr);
 // The source cut to its pyramid levels of faceSize and below, with the same bright texels: what a quadrature at
 // faceSize reads (the irradiance pass, at 32), without the finer levels' memory (at 4096, about 2 GB). Empty

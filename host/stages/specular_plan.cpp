@@ -105,6 +105,9 @@ std::vector<LevelPlan> planSpecularLevels(int n0, int count, int base, const Bri
     if (s.method == SpecularMethod::Quadrature) useQuad = true;
     else if (s.method == SpecularMethod::Fis) useQuad = false;
     else if (s.samples > 0) useQuad = false;
+    // FIS's model underestimates at such faces too (envbake verify, an overcast sky sized to a 32 cube by content:
+    // 1 x 1 at alpha 1 0.81% off, estimated 0.62%), and quadrature there costs under 10^5 evaluations.
+    else if (p.face_size <= 4) useQuad = true;
     else if (fisMeets != quadMeets) useQuad = quadMeets;
     else useQuad = quadCost <= fisCost;
     const int readNp = std::max(np, std::min(kMinQuadFaceRead, base));

@@ -5,8 +5,11 @@
 // input in the same run (host/tools/cmgen_levels.h) and its levels k >= 1 are measured against the same reference, each
 // at cmgen's own face size and alpha, in the file's own orientation (cmgen ignores envmap and rotation_deg); its
 // time per level is its whole run's wall time (read, prefilter, write) over its level count. Each auto level also
-// gets a block-compressed point: BC6H bytes against the error of the decoded level. Writes speed_accuracy.csv, speed_accuracy.svg (log error
-// against log time, one curve per method and level, the auto points marked, the error target drawn) and index.html.
+// gets a point per GPU storage (half, float, rgb9e5, b10g11r11, BC6H): its bytes against the error of the level read
+// back from it. The whole chain is baked again at error targets of 4% ... 0.25% (bake points: its device time against
+// its worst level), and cmgen's whole run joins them. Writes speed_accuracy.csv (every row), bake_points.csv,
+// map_<name>.svg (host/tools/chart_figures.h: a panel per level, the whole chain against cmgen, the storage),
+// speed_accuracy.svg (every map's whole-chain panel) and index.html (the figures and a sortable table).
 #pragma once
 #include <functional>
 #include <string>
@@ -25,9 +28,9 @@ struct ChartOptions {
   std::string cmgen = "auto";  // auto (cmgen on PATH, if any) | off | a path to cmgen
 };
 
-// bytes: what the level takes on the GPU, RGBA16F (8 bytes a texel) or, for method auto+bc6h (the auto level
-// BC6H-encoded on the device and decoded again), its BC6H blocks; 0 where not measured (cmgen). seconds of auto+bc6h
-// include the encoding.
+// bytes: what the level takes on the GPU, RGBA16F (8 bytes a texel) or, for method auto+<pixel> (the auto level
+// stored as that GPU pixel, host/io/gpu_pixels.h, or BC6H-encoded on the device, and read back), its bytes; 0 where not
+// measured (cmgen). seconds of auto+bc6h include the encoding.
 struct ChartRow {
   std::string map, method;
   int samples = 0, level = 0;
@@ -35,8 +38,26 @@ struct ChartRow {
   size_t bytes = 0;
 };
 
+// One whole chain: envbake's at an error target (its device time: level 0's resample and pyramid and every level's
+// kernel), or cmgen's whole run (read, prefilter, write). worst: the largest relRMSE of its levels k >= 1.
+struct BakePoint {
+  std::string map, who;  // who: envbake or cmgen
+  double target = 0;     // envbake's error target; 0 for cmgen
+  double seconds = 0, worst_rel_rmse = 0;
+  size_t bytes = 0;      // the chain as RGBA16F (0 for cmgen)
+};
+
+// What each charted level is, for the panels' titles.
+struct ChartLevel {
+  std::string map;
+  int level = 0, face_size = 0;
+  double roughness = 0, alpha = 0;
+};
+
 struct ChartResult {
   std::vector<ChartRow> rows;
+  std::vector<BakePoint> bakes;
+  std::vector<ChartLevel> levels;
   std::vector<std::string> notes;  // e.g. why cmgen has no points for a map
 };
 

@@ -390,12 +390,15 @@ void checkSpecular(Context& cx) {
 
 void checkIrradiance(Context& cx) {
   const ManifestIrradiance& ir = *cx.manifest.products.irradiance;
-  const int n = ir.cube_size;
-  const auto ids = reference::texelSubset(n, size_t(cx.opt.texels), 16);
-  cx.say("irradiance: reference on " + std::to_string(ids.size()) + " texels");
-  // The cosine lobe is the GGX lobe at alpha 1 (host/stages/irradiance.h), and the reference normalises by the same sum.
-  const Truth truth = reference::prefilteredTexels(cx.src(), n, 1.0, ids);
-  checkCubeLevel(cx, Product::Irradiance, -1, n, ids, truth, ir.error_target);
+  if (ir.cube_written) {  // irradiance.form may have written SH9 alone
+    const int n = ir.cube_size;
+    const auto ids = reference::texelSubset(n, size_t(cx.opt.texels), 16);
+    cx.say("irradiance: reference on " + std::to_string(ids.size()) + " texels");
+    // The cosine lobe is the GGX lobe at alpha 1 (host/stages/irradiance.h), and the reference normalises by the same
+    // sum.
+    const Truth truth = reference::prefilteredTexels(cx.src(), n, 1.0, ids);
+    checkCubeLevel(cx, Product::Irradiance, -1, n, ids, truth, ir.error_target);
+  }
 
   if (!ir.sh9_irradiance) return;
   VerifyCheck sh;

@@ -222,9 +222,24 @@ TEST(Chart, WritesTheTableTheChartAndThePage) {
   EXPECT_EQ(autos, 1);
   EXPECT_EQ(bc6h, 1);
   EXPECT_EQ(irr, 1);
-  std::ifstream svg(d / "out" / "chart" / "speed_accuracy.svg");
-  std::string all((std::istreambuf_iterator<char>(svg)), {});
-  EXPECT_NE(all.find("<svg"), std::string::npos);
-  EXPECT_NE(all.find("error target"), std::string::npos);
-  EXPECT_TRUE(fs::exists(d / "out" / "chart" / "index.html"));
+  auto text = [&](const char* file) {
+    std::ifstream in(d / "out" / "chart" / file);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  const std::string overview = text("speed_accuracy.svg"), map = text("map_sky.svg"), page = text("index.html");
+  EXPECT_NE(overview.find("<svg"), std::string::npos);
+  EXPECT_NE(overview.find(">sky<"), std::string::npos);  // the whole-chain panel, titled by the map
+  // the map's figure: its one rough level, the whole chain and the storage, every curve named
+  for (const char* s : {"level 1: roughness 1.00, 8^2 faces", "the whole chain", "storage of the auto levels", ">FIS<",
+                        ">quadrature<", ">auto<", ">envbake<", ">rgb9e5<", ">bc6h<", "target 1%"})
+    EXPECT_NE(map.find(s), std::string::npos) << s;
+  EXPECT_NE(page.find("map_sky.svg"), std::string::npos);
+  EXPECT_NE(page.find("class='sortable'"), std::string::npos);
+  // the whole chain at five error targets
+  const std::string points = text("bake_points.csv");
+  EXPECT_EQ(points.rfind("map,who,error_target,seconds,worst_rel_rmse,bytes\n", 0), 0u);
+  size_t envbake = 0;
+  for (size_t at = points.find("sky,envbake,"); at != std::string::npos; at = points.find("sky,envbake,", at + 1))
+    ++envbake;
+  EXPECT_EQ(envbake, 5u);
 }
