@@ -77,5 +77,40 @@ TEST(AutoChoices, AContainersPixelIsTheLeanestWithinItsShareOfTheTarget) {
     if (t["pixel"] != "float") EXPECT_GT(t["worst_level_rel_rmse"].get<double>(), 0.0025) << t["pixel"];
 }
 
+// format: auto keeps one encoding per product, the fewest bytes whose every level is within a quarter of the target:
+// a PNG for the soft sky, an EXR for the sun sky, and the manifest lists every encoding it tried. The files it
+// wrote are that format's, and verify passes them.
+TEST(AutoChoices, FormatAutoIsTheLeanestEncodingWithinItsShareOfTheTarget) {
+  const std::string formats = "    cube_size: 32\n    formats: [{format: auto}]\n";
+  const json soft = bakeOne("auto_format_soft", sky(false), formats);
+  const json sunny = bakeOne("auto_format_sun", sky(true), formats);
+  for (const json* m : {&soft, &sunny}) {
+    const json& choice = (*m)["products"]["specular"]["format_choice"].at(0);
+    ASSERT_EQ(choice["trials"].size(), 4u);
+    const std::string chosen = choice["chosen"];
+    std::uint64_t chosenBytes = 0;
+    for (const json& t : choice["trials"])
+      if (t["encoding"] == chosen) chosenBytes = t["bytes"].get<std::uint64_t>();
+    for (const json& t : choice["trials"]) {
+      if (t["encoding"] == chosen && chosen != "float") EXPECT_LE(t["worst_level_rel_rmse"].get<double>(), 0.0025);
+      if (t["bytes"].get<std::uint64_t>() < chosenBytes) EXPECT_GT(t["worst_level_rel_rmse"].get<double>(), 0.0025) << t;
+    }
+    const std::string ext = chosen == "rgbm" || chosen == "rgbd" ? "png" : "exr";
+    for (const json& f : (*m)["files"])
+      if (f.value("product", "") == "specular") EXPECT_EQ(f["format"], ext) << f["path"];
+    std::printf("[ measured ] format: auto chose %s (%llu bytes of specular files)\n", chosen.c_str(),
+                static_cast<unsigned long long>(chosenBytes));
+  }
+  const std::string softChoice = soft["products"]["specular"]["format_choice"][0]["chosen"];
+  EXPECT_TRUE(softChoice == "rgbm" || softChoice == "rgbd") << softChoice;
+  const std::string sunChoice = sunny["products"]["specular"]["format_choice"][0]["chosen"];
+  EXPECT_TRUE(sunChoice == "half" || sunChoice == "float") << sunChoice;  // the sun clips in either PNG
+  for (const char* job : {"auto_format_soft", "auto_format_sun"}) {
+    const fs::path dir = fs::temp_directory_path() / (std::string("envbake_") + job) / "out" / "j";
+    const test::CommandResult v = test::runEnvbake("verify -q " + dir.string());
+    EXPECT_EQ(v.code, 0) << v.output;
+  }
+}
+
 }  // namespace
 }  // namespace envbake

@@ -142,3 +142,26 @@ TEST(JobSchema, TheAutoChoicesOfIrradianceFormAndContainerPixel) {
   EXPECT_NE(allErrors(bad).find("jobs[0].irradiance.form: 'sh' is not one of both auto sh9 cube"), std::string::npos)
       << allErrors(bad);
 }
+
+TEST(JobSchema, FormatAutoChoosesAmongEncodings) {
+  const ParsedJobFile p = parse(
+      "jobs:\n  - name: a\n    input: {procedural: sky}\n"
+      "    formats: [{format: auto}, {format: auto, among: [rgbd, float], path: 'b/{product}{level}_{face}.{ext}'}]\n");
+  ASSERT_TRUE(p.ok()) << allErrors(p);
+  const Job& j = p.file.jobs.at(0);
+  EXPECT_EQ(j.formats.at(0).auto_among,
+            (std::vector<StoredEncoding>{StoredEncoding::Rgbm, StoredEncoding::Rgbd, StoredEncoding::Half,
+                                         StoredEncoding::Float}));
+  EXPECT_EQ(j.formats.at(1).auto_among, (std::vector<StoredEncoding>{StoredEncoding::Rgbd, StoredEncoding::Float}));
+  // a key of another format, an unknown encoding, an empty list, an engine, and a name an exr entry also writes
+  for (const auto& [entry, message] : std::vector<std::pair<std::string, std::string>>{
+           {"{format: auto, pixel: half}", "jobs[0].formats[0].pixel"},
+           {"{format: auto, among: [rgbe]}", "jobs[0].formats[0].among[0]: 'rgbe' is not one of rgbm rgbd half float"},
+           {"{format: auto, among: []}", "jobs[0].formats[0].among: expected a non-empty list"},
+           {"{format: auto, engine: filament}", "jobs[0].formats[0]"},
+           {"{format: auto}, {format: exr}", "jobs[0].formats[1]"}}) {
+    const ParsedJobFile bad =
+        parse("jobs:\n  - name: a\n    input: {procedural: sky}\n    formats: [" + entry + "]\n");
+    EXPECT_NE(allErrors(bad).find(message), std::string::npos) << entry << ": " << allErrors(bad);
+  }
+}

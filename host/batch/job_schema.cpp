@@ -315,6 +315,30 @@ std::vector<std::string> formatKeys(ImageFormat f) {
   return known;
 }
 
+bool isAutoFormat(const YAML::Node& f) { return f["format"] && f["format"].IsScalar() && f["format"].Scalar() == "auto"; }
+
+// format: auto, with `among` (default every StoredEncoding): the faces layout only, and no engine (a preset fixes
+// its encoding).
+std::optional<OutputFormat> autoFormat(Reader& r, const YAML::Node& f, const std::string& k) {
+  OutputFormat of;
+  of.auto_among = allValues<StoredEncoding>();
+  r.checkMap(f, k, {"format", "among", "path", "frame"});
+  if (f["engine"]) r.error(f["engine"], k + ".engine", "an engine preset fixes its encoding; leave out format: auto");
+  if (const YAML::Node a = f["among"]; a) {
+    if (!a.IsSequence() || a.size() == 0) {
+      r.error(a, k + ".among", "expected a non-empty list of rgbm, rgbd, half, float, got " + Reader::describe(a));
+      return std::nullopt;
+    }
+    of.auto_among.clear();
+    for (size_t i = 0; i < a.size(); ++i) {
+      StoredEncoding e{};
+      if (r.choice(a[i], k + ".among[" + std::to_string(i) + "]", e)) of.auto_among.push_back(e);
+    }
+    if (of.auto_among.empty()) return std::nullopt;
+  }
+  return of;
+}
+
 // The format an entry starts from: its engine's preset, then its own format key.
 std::optional<OutputFormat> formatBase(Reader& r, const YAML::Node& f, const std::string& k) {
   OutputFormat of;
@@ -343,6 +367,12 @@ std::optional<OutputFormat> readFormat(Reader& r, const YAML::Node& f, const std
     r.error(f, k, "expected a map such as {format: exr, pixel: half} or {engine: filament}");
     return std::nullopt;
   }
+  if (isAutoFormat(f)) {
+    std::optional<OutputFormat> of = autoFormat(r, f, k);
+    if (of && f["frame"]) r.choice(f["frame"], k + ".frame", of->frame);
+    if (of && f["path"]) readPath(r, f["path"], k + ".path", *of);
+    return of;
+  }
   std::optional<OutputFormat> base = formatBase(r, f, k);
   if (!base) return std::nullopt;
   OutputFormat of = *base;
@@ -370,6 +400,15 @@ std::optional<OutputFormat> readFormat(Reader& r, const YAML::Node& f, const std
 // face stand for all of them.
 std::vector<std::pair<std::string, std::string>> sampleFiles(const OutputFormat& f, const std::string& job) {
   std::vector<std::pair<std::string, std::string>> out;
+  if (!f.auto_among.empty()) {  // format: auto writes PNG or EXR files: either name is taken, once
+    OutputFormat png = f, exr = f;
+    png.auto_among.clear(), exr.auto_among.clear();
+    png.format = ImageFormat::Png;
+    for (const auto& file : sampleFiles(png, job)) out.push_back(file);
+    for (const auto& file : sampleFiles(exr, job))
+      if (std::find(out.begin(), out.end(), file) == out.end()) out.push_back(file);
+    return out;
+  }
   const bool container = isContainer(f.format);
   std::vector<std::string> products{"specular"};
   if (f.format != ImageFormat::Env) products.push_back("irradiance");

@@ -41,6 +41,9 @@ struct OutputFormat {
   double range = 0;        // 0: the preset's; < 0: auto
   double gamma = 0;        // 0: the preset's
   double range_cap = 256;  // the largest range auto may pick
+  // format: auto: the encodings to choose among per cube product (host/products/leanest_encoding.h); empty for a
+  // format entry that names its format. Until it is chosen, `format` is exr.
+  std::vector<StoredEncoding> auto_among;
 };
 
 // A map made on the device (host/stages/procedural.h says what each kind draws).

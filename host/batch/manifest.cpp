@@ -35,12 +35,17 @@ E choice(const json& j, const char* key, const char* fallback) {
 
 std::string text(const json& j, const char* key) { return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : ""; }
 
+std::optional<std::vector<int>> brightOf(const json& j) {
+  if (!j.contains("sample_bright_texels")) return std::nullopt;
+  return j["sample_bright_texels"].get<std::vector<int>>();
+}
+
 ManifestSpecular specularOf(const json& s) {
   ManifestSpecular r;
   r.error_target = s.value("error_target", 0.01);
   for (const json& lv : s.at("levels"))
     r.levels.push_back({lv.at("level").get<int>(), lv.at("face_size").get<int>(), lv.at("roughness").get<double>(),
-                        lv.at("alpha").get<double>(), text(lv, "method")});
+                        lv.at("alpha").get<double>(), text(lv, "method"), brightOf(lv)});
   return r;
 }
 
@@ -49,6 +54,7 @@ ManifestIrradiance irradianceOf(const json& s) {
   r.cube_size = s.at("cube_size").get<int>();
   r.error_target = s.value("error_target", 0.01);
   if (s.contains("form")) r.cube_written = s["form"].value("written", "both") != "sh9";
+  r.sample_bright_texels = brightOf(s);
   if (s.contains("sh9")) {
     std::array<std::array<double, 3>, 9> e{};
     const json& E = s["sh9"].at("irradiance");

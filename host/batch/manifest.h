@@ -56,6 +56,8 @@ struct ManifestLevel {
   int level = 0, face_size = 0;
   double roughness = 0, alpha = 0;
   std::string method;
+  // The level's bright stratum for verify's sample (host/reference/level_sample.h); nullopt in older manifests.
+  std::optional<std::vector<int>> sample_bright_texels;
 };
 
 struct ManifestSpecular {
@@ -68,6 +70,7 @@ struct ManifestIrradiance {
   double error_target = 0.01;
   std::optional<std::array<std::array<double, 3>, 9>> sh9_irradiance;  // E_lm, when SH9 was baked
   bool cube_written = true;  // false when irradiance.form wrote SH9 alone (form.written)
+  std::optional<std::vector<int>> sample_bright_texels;  // as ManifestLevel's, for the cube
 };
 
 struct ManifestDfg {

@@ -24,6 +24,9 @@ enum class ExrPixel { Half, Float };
 enum class ExrCompression { None, Rle, Zips, Zip, Piz, Pxr24, B44, B44a, Dwaa, Dwab };  // OpenEXR's own names
 enum class OutputLayout { Faces, Strip, Equirect };
 enum class LdrEncoding { Rgbm, Rgbd };
+// The encodings `format: auto` chooses among for a cube product's image files (host/products/leanest_encoding.h):
+// RGBM or RGBD PNG at their presets (Karis, Babylon), half or float OpenEXR.
+enum class StoredEncoding { Rgbm, Rgbd, Half, Float };
 // The PNG preset of a job (host/io/ldr_encoding.h); ByEncoding (written "") picks karis for RGBM and babylon for RGBD.
 enum class PngPreset { ByEncoding, Karis, Three, Three16, PlayCanvas, Filament, Babylon, Custom };
 enum class InputLayout { Auto, Equirect, Cross, Strip, Faces };
@@ -90,6 +93,12 @@ template <>
 struct EnumNames<OutputLayout> {
   static constexpr std::array<EnumEntry<OutputLayout>, 3> entries{
       {{OutputLayout::Faces, "faces"}, {OutputLayout::Strip, "strip"}, {OutputLayout::Equirect, "equirect"}}};
+};
+template <>
+struct EnumNames<StoredEncoding> {
+  using E = StoredEncoding;
+  static constexpr std::array<EnumEntry<E>, 4> entries{
+      {{E::Rgbm, "rgbm"}, {E::Rgbd, "rgbd"}, {E::Half, "half"}, {E::Float, "float"}}};
 };
 template <>
 struct EnumNames<LdrEncoding> {

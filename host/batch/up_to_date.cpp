@@ -26,6 +26,10 @@ json formatsJson(const std::vector<OutputFormat>& formats) {
     if (o.format == ImageFormat::Ktx2 || o.format == ImageFormat::Dds)
       f[i].update({{"gpu_pixel", o.container.pixel_auto ? "auto" : name(o.container.pixel)},
                    {"supercompression", name(o.container.supercompression)}});
+    if (!o.auto_among.empty()) {
+      f[i]["format"] = "auto";
+      for (StoredEncoding e : o.auto_among) f[i]["among"].push_back(name(e));
+    }
     if (o.engine != Engine::None) f[i]["engine"] = name(o.engine);
     if (o.frame != CubeFrame::Envbake) f[i]["frame"] = name(o.frame);
     if (!o.path.empty()) f[i]["path"] = o.path;

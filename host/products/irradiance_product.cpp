@@ -1,5 +1,8 @@
 #include "products/irradiance_product.h"
 
+#include "products/leanest_encoding.h"
+#include "reference/level_sample.h"
+
 #include <cstdio>
 #include <mutex>
 
@@ -143,9 +146,13 @@ IrradianceProduct bakeIrradianceProduct(const ProductContext& cx, const Specular
   const FormChoice form = chooseForm(is.form, ir.sh_error, cx.job.specular_settings.error_target);
   std::filesystem::create_directories(cx.dir / "irradiance");
   json files = json::array();
-  if (form.cube)
-    writeCubeProduct(cx.dir, {cx.job.name, "irradiance", 0}, ir.cube, cx.job.formats, {{"product", "irradiance"}},
-                     files, out.result.warnings);
+  json encodingChoices = json::array();
+  if (form.cube) {
+    const std::vector<OutputFormat> formats =
+        chooseLeanestEncodings(cx.job.formats, {&ir.cube}, cx.job.specular_settings.error_target, encodingChoices);
+    writeCubeProduct(cx.dir, {cx.job.name, "irradiance", 0}, ir.cube, formats, {{"product", "irradiance"}}, files,
+                     out.result.warnings);
+  }
   if (form.sh9) {
     const std::string source = cx.job.input.is_procedural ? std::string("a procedural map") : cx.job.input.path;
     writeTextAtomically((cx.dir / "irradiance/sh9.txt").string(), sh9Text(source, ir));
@@ -156,6 +163,9 @@ IrradianceProduct bakeIrradianceProduct(const ProductContext& cx, const Specular
   if (form.cube)
     writeCubeContainers(cx, "irradiance", {{&ir.cube, {{"level", 0}, {"face_size", ir.cube.size}}}}, out.result);
   out.result.section = sectionJson(is, ir, form);
+  if (!encodingChoices.empty()) out.result.section["format_choice"] = encodingChoices;
+  if (form.cube)
+    out.result.section["sample_bright_texels"] = reference::brightTexels(ir.cube, reference::kVerifySubsets[1] / 2);
   if (form.sh9) warnShError(is, ir, out.result.warnings);
   out.result.timings_ms.push_back({"irradiance_write", sw.lapMs()});
   return out;

@@ -3,7 +3,11 @@
 // mapping did not clamp the roughness to [0, 1].
 #include "products/specular_product.h"
 
+#include "products/leanest_encoding.h"
+#include "reference/level_sample.h"
+
 #include <algorithm>
+#include <cstdio>
 #include <mutex>
 #include <optional>
 
@@ -25,7 +29,8 @@ json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain&
   json j{{"level", p.level}, {"face_size", p.face_size}, {"roughness", p.roughness}, {"alpha", p.alpha},
          {"engine_lod", engineLod(m, p.roughness, count, n0)},
          {"roughness_clamped", levelClamped(m, p.level, count, n0)},
-         {"method", name(p.method)}};
+         {"method", name(p.method)},
+         {"sample_bright_texels", reference::brightTexels(lv.cube, reference::kVerifySubsets[1] / 2)}};
   if (p.method == LevelMethod::Footprint) {
     const double e = cubeEnergy(lv.cube);
     j["method_detail"] = chain.level0_method;
@@ -126,6 +131,18 @@ void warnLevelCount(const SpecularChain& chain, RoughnessMapping m, int n0, std:
                        std::to_string(expected) + " (set specular.levels: " + std::to_string(expected) + ")");
 }
 
+// A level whose rule found no method that meets the error target within its limits (its estimate is above it):
+// the bake says so rather than leave envbake verify to find it.
+void warnAboveTarget(const SpecularChain& chain, double target, std::vector<std::string>& warnings) {
+  for (const SpecularLevel& lv : chain.levels)
+    if (lv.plan.method != LevelMethod::Footprint && lv.plan.estimated_error > target) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "specular level %d: estimated %.2f%% relRMSE, above error_target %.2f%% (no method "
+                    "meets it within its limits)", lv.plan.level, 100 * lv.plan.estimated_error, 100 * target);
+      warnings.push_back(buf);
+    }
+}
+
 // cube_size: auto sizes level 0 by the map's content (host/stages/cube_size_by_content.h) below the cap, keeping the
 // cap's level count (its roughness steps), so the search goes no lower than a last level of one texel; a full chain
 // (min_face_size 1, as Babylon and Unreal sample) follows the size down to 1. A size the job gives is not searched.
@@ -164,11 +181,17 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
   const int n0 = out.chain.levels.front().plan.face_size;
   out.result.timings_ms.push_back({"specular", sw.lapMs()});
   warnLevelCount(out.chain, s.roughness_mapping, n0, out.result.warnings);
+  warnAboveTarget(out.chain, s.error_target, out.result.warnings);
   cx.say("write");
-  json files = json::array(), levels = json::array();
+  json files = json::array(), levels = json::array(), encodingChoices = json::array();
+  std::vector<const CubeMap*> cubes;
   for (const SpecularLevel& lv : out.chain.levels) {
     requireFinite(lv.cube.rgb, "specular level " + std::to_string(lv.plan.level));
-    writeCubeProduct(cx.dir, {cx.job.name, "specular", lv.plan.level}, lv.cube, cx.job.formats,
+    cubes.push_back(&lv.cube);
+  }
+  const std::vector<OutputFormat> formats = chooseLeanestEncodings(cx.job.formats, cubes, s.error_target, encodingChoices);
+  for (const SpecularLevel& lv : out.chain.levels) {
+    writeCubeProduct(cx.dir, {cx.job.name, "specular", lv.plan.level}, lv.cube, formats,
                      {{"product", "specular"}, {"level", lv.plan.level}, {"roughness", lv.plan.roughness},
                       {"alpha", lv.plan.alpha}},
                      files, out.result.warnings);
@@ -182,6 +205,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
   writeCubeContainers(cx, "specular", containerLevels, out.result);
   out.result.timings_ms.push_back({"write", sw.lapMs()});
   out.result.section = sectionJson(cx, out.size_choice, out.chain, levels);
+  if (!encodingChoices.empty()) out.result.section["format_choice"] = encodingChoices;
   return out;
 }
 

@@ -6,7 +6,7 @@
 
 #include "core/conventions.h"
 #include "core/luminance_error.h"
-#include "reference/specular.h"
+#include "reference/level_sample.h"
 
 namespace envbake {
 
@@ -34,11 +34,14 @@ StorageError storageError(const CubeMap& stored, const CubeMap& floats) {
   e.rel_rmse = luminanceError(y, truth).rel_rmse;
   e.rms = std::sqrt(sum2 / double(y.size()));
   for (int count : reference::kVerifySubsets) {
-    const std::vector<reference::TexelId> ids = reference::texelSubset(n, size_t(count));
-    double s = 0;
-    for (const reference::TexelId& t : ids)
-      s += std::pow(texelLuminance(stored, t.face, t.i, t.j) - texelLuminance(floats, t.face, t.i, t.j), 2);
-    e.subset_rms.push_back({count, std::sqrt(s / double(ids.size()))});
+    const reference::LevelSample sample = reference::levelSample(floats, size_t(count));
+    double s = 0, w = 0;
+    for (size_t k = 0; k < sample.ids.size(); ++k) {
+      const reference::TexelId& t = sample.ids[k];
+      s += sample.weight[k] * std::pow(texelLuminance(stored, t.face, t.i, t.j) - texelLuminance(floats, t.face, t.i, t.j), 2);
+      w += sample.weight[k];
+    }
+    e.subset_rms.push_back({count, std::sqrt(s / w)});
   }
   return e;
 }

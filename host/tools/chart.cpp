@@ -20,6 +20,7 @@
 #include "io/map_loader.h"
 #include "stages/procedural.h"
 #include "reference/sh9.h"
+#include "reference/level_sample.h"
 #include "reference/specular.h"
 #include "stages/specular.h"
 #include "stages/specular_window.h"
@@ -61,9 +62,9 @@ void chartCmgen(const std::string& exe, const Job& job, const EquirectImage& img
   for (const CmgenLevel& lv : run.levels) {
     if (lv.level == 0) continue;
     if (progress) progress(job.name + ": cmgen level " + std::to_string(lv.level) + " reference");
-    const auto ids = reference::texelSubset(lv.cube.size, size_t(opt.texels), 16);
-    const auto truth = reference::prefilteredTexels(ref, lv.cube.size, lv.alpha, ids);
-    const reference::TexelErrors e = reference::compareTexels(lv.cube, ids, truth);
+    const reference::LevelSample sample = reference::levelSample(lv.cube, size_t(opt.texels));
+    const auto truth = reference::prefilteredTexels(ref, lv.cube.size, lv.alpha, sample.ids);
+    const reference::TexelErrors e = reference::compareTexels(lv.cube, sample, truth);
     result.rows.push_back({job.name, "cmgen", 0, lv.level, lv.alpha, run.seconds / double(run.levels.size()),
                            e.rel_rmse, e.max_rel_error, 0});
     whole.worst_rel_rmse = std::max(whole.worst_rel_rmse, e.rel_rmse);
@@ -81,8 +82,10 @@ bool wants(const ChartOptions& opt, const char* method) {
   return std::find(opt.methods.begin(), opt.methods.end(), method) != opt.methods.end();
 }
 
+// A level's sample (host/reference/level_sample.h, its bright stratum drawn from the auto rule's bake) and its
+// reference values there.
 struct LevelTruth {
-  std::vector<reference::TexelId> ids;
+  reference::LevelSample sample;
   std::vector<std::array<double, 3>> truth;
 };
 
@@ -100,7 +103,7 @@ ChartRow bc6hRow(ClRuntime& cl, const CubeMap& c, const ChartRow& autoRow, const
     std::copy(rgb.begin(), rgb.end(), decoded.at(f, 0, 0));
     bytes += enc.images[f].size();
   }
-  const reference::TexelErrors e = reference::compareTexels(decoded, t.ids, t.truth);
+  const reference::TexelErrors e = reference::compareTexels(decoded, t.sample, t.truth);
   ChartRow r = autoRow;
   r.method = "auto+bc6h", r.seconds += secs, r.rel_rmse = e.rel_rmse, r.max_rel_error = e.max_rel_error, r.bytes = bytes;
   return r;
@@ -116,7 +119,7 @@ ChartRow packedRow(GpuPixel p, const CubeMap& c, const ChartRow& autoRow, const 
     std::copy(rgb.begin(), rgb.end(), back.at(f, 0, 0));
     bytes += packed.bytes.size();
   }
-  const reference::TexelErrors e = reference::compareTexels(back, t.ids, t.truth);
+  const reference::TexelErrors e = reference::compareTexels(back, t.sample, t.truth);
   ChartRow r = autoRow;
   r.method = std::string("auto+") + name(p), r.rel_rmse = e.rel_rmse, r.max_rel_error = e.max_rel_error, r.bytes = bytes;
   return r;
@@ -138,7 +141,7 @@ void chartLevel(ClRuntime& cl, const Job& job, int k, const LevelPlan& base, con
   auto add = [&](const LevelPlan& p, const std::string& method, int samples) {
     double ms = 0;
     const CubeMap c = bakeSpecularLevel(cl, src, p, &ms);
-    const reference::TexelErrors e = reference::compareTexels(c, t.ids, t.truth);
+    const reference::TexelErrors e = reference::compareTexels(c, t.sample, t.truth);
     rows.push_back({job.name, method, samples, k, p.alpha, ms / 1000.0, e.rel_rmse, e.max_rel_error,
                     size_t(6) * n * n * 8});
     if (method == "auto") addStorageRows(cl, c, t, rows);
@@ -180,14 +183,14 @@ void chartIrradiance(ClRuntime& cl, const Job& job, const Environment& env, cons
   const IrradianceResult ir = bakeIrradiance(cl, env.image, job.irradiance_settings, env.inputCube());
   const double secs = sw.seconds();
   const int n = ir.cube.size;
-  const auto ids = reference::texelSubset(n, size_t(opt.texels), 16);
+  const reference::LevelSample sample = reference::levelSample(ir.cube, size_t(opt.texels));
   const std::vector<double> full = reference::irradianceCube(ref, n);
   std::vector<std::array<double, 3>> truth;
-  for (const auto& t : ids) {
+  for (const auto& t : sample.ids) {
     const size_t at = ((size_t(t.face) * n + t.j) * n + t.i) * 3;
     truth.push_back({full[at], full[at + 1], full[at + 2]});
   }
-  const reference::TexelErrors e = reference::compareTexels(ir.cube, ids, truth);
+  const reference::TexelErrors e = reference::compareTexels(ir.cube, sample, truth);
   rows.push_back({job.name, "irradiance", 6 * 32 * 32, -1, 1.0, secs, e.rel_rmse, e.max_rel_error, size_t(6) * n * n * 8});
 }
 
@@ -201,11 +204,12 @@ std::string chartCmgenPath(const ChartOptions& opt, std::vector<std::string>& no
   return cmgen;
 }
 
-// The reference of level k on its texel subset.
-LevelTruth levelTruth(const reference::SourceTexels& ref, const LevelPlan& p, const ChartOptions& opt) {
+// The reference of level k on its sample, whose bright stratum is the auto rule's bake's.
+LevelTruth levelTruth(ClRuntime& cl, const SpecularSource& src, const reference::SourceTexels& ref, const LevelPlan& p,
+                      const ChartOptions& opt) {
   LevelTruth t;
-  t.ids = reference::texelSubset(p.face_size, size_t(opt.texels), 16);
-  t.truth = reference::prefilteredTexels(ref, p.face_size, p.alpha, t.ids);
+  t.sample = reference::levelSample(bakeSpecularLevel(cl, src, p), size_t(opt.texels));
+  t.truth = reference::prefilteredTexels(ref, p.face_size, p.alpha, t.sample.ids);
   return t;
 }
 
@@ -223,7 +227,7 @@ void chartTargets(ClRuntime& cl, const Job& job, const SpecularSource& src, int 
       double ms = 0;
       const CubeMap c = bakeSpecularLevel(cl, src, plans[size_t(k)], &ms);
       b.seconds += ms / 1000.0;
-      b.worst_rel_rmse = std::max(b.worst_rel_rmse, reference::compareTexels(c, truths[size_t(k)].ids,
+      b.worst_rel_rmse = std::max(b.worst_rel_rmse, reference::compareTexels(c, truths[size_t(k)].sample,
                                                                               truths[size_t(k)].truth).rel_rmse);
     }
     bakes.push_back(b);
@@ -251,7 +255,7 @@ ChartResult chartJobs(ClRuntime& cl, const JobFile& file, const std::vector<cons
     for (int k = 1; k < count; ++k) {
       const LevelPlan& p = plans[size_t(k)];
       if (progress) progress(job->name + ": level " + std::to_string(k) + " reference");
-      truths[size_t(k)] = levelTruth(ref, p, opt);
+      truths[size_t(k)] = levelTruth(cl, src, ref, p, opt);
       result.levels.push_back({job->name, k, p.face_size, p.roughness, p.alpha});
       if (progress) progress(job->name + ": level " + std::to_string(k) + " methods");
       chartLevel(cl, *job, k, p, src, truths[size_t(k)], opt, result.rows, progress);

@@ -36,6 +36,7 @@
 #include "reference/dfg.h"
 #include "reference/resample.h"
 #include "reference/sh9.h"
+#include "reference/level_sample.h"
 #include "reference/specular.h"
 #include "core/sha256.h"
 #include "stages/sh9.h"
@@ -182,8 +183,9 @@ ReadCube readGroup(const fs::path& dir, const FileGroup& g, int n) {
 
 // The reference as the file can hold it, and that storage's own error on these texels (relRMSE of the stored
 // reference against the reference): half rounds and clamps at 65504; RGBM / RGBD quantise and clip at the top;
-// RGBE keeps 8-bit mantissas.
-std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, const ReadCube& rc) {
+// RGBE keeps 8-bit mantissas. Each texel weighs what it stands for in the level (reference/level_sample.h).
+std::pair<Truth, double> storedTruth(const Truth& truth, const std::vector<double>& weight, const FileGroup& g,
+                                     const ReadCube& rc) {
   Truth t = truth;
   std::vector<double> yStored, yTrue;
   if (rc.ldr) {
@@ -214,7 +216,7 @@ std::pair<Truth, double> storedTruth(const Truth& truth, const FileGroup& g, con
       yStored.push_back(yq), yTrue.push_back(y);
     }
   }
-  return {t, yTrue.empty() ? 0.0 : luminanceError(yStored, yTrue).rel_rmse};
+  return {t, yTrue.empty() ? 0.0 : luminanceError(yStored, yTrue, weight).rel_rmse};
 }
 
 std::string texelName(const TexelId& t) {
@@ -242,6 +244,43 @@ struct Context {
   void say(const std::string& s) const {
     if (progress) progress(s);
   }
+};
+
+// One level's reference values, computed on first use and kept per texel: each file is compared on a sample drawn
+// from its own texels (reference/level_sample.h), and costs only the texels no file of the level asked for before.
+class LevelReference {
+ public:
+  using Compute = std::function<Truth(const std::vector<TexelId>&)>;
+  LevelReference(Context& cx, std::string label, const std::optional<std::vector<int>>& bright, Compute compute)
+      : cx_(cx), label_(std::move(label)), bright_(bright), compute_(std::move(compute)) {}
+
+  // The sample a file of the level is compared on: with the manifest's bright stratum, or one drawn from the file.
+  reference::LevelSample sample(const CubeMap& file) const {
+    if (bright_) return reference::levelSample(file.size, *bright_, size_t(cx_.opt.texels));
+    return reference::levelSample(file, size_t(cx_.opt.texels));
+  }
+
+  Truth at(const std::vector<TexelId>& ids) {
+    std::vector<TexelId> missing;
+    for (const TexelId& t : ids)
+      if (!known_.count(key(t))) missing.push_back(t);
+    if (!missing.empty()) {
+      cx_.say(label_ + ": reference on " + std::to_string(missing.size()) + " texels");
+      const Truth v = compute_(missing);
+      for (size_t k = 0; k < missing.size(); ++k) known_[key(missing[k])] = v[k];
+    }
+    Truth t;
+    for (const TexelId& id : ids) t.push_back(known_.at(key(id)));
+    return t;
+  }
+
+ private:
+  static std::tuple<int, int, int> key(const TexelId& t) { return {t.face, t.i, t.j}; }
+  Context& cx_;
+  std::string label_;
+  std::optional<std::vector<int>> bright_;
+  Compute compute_;
+  std::map<std::tuple<int, int, int>, std::array<double, 3>> known_;
 };
 
 // One check: measure fills in the error, worst texel, count and target; it passes when the error is finite and within
@@ -300,8 +339,7 @@ double storageOnTexels(const nlohmann::ordered_json& info, int texels, bool ever
 
 // Compares the level of every ktx2 and dds file of the product with its reference values. The target includes the
 // storage's own error on the texels compared (storageOnTexels).
-void checkContainers(Context& cx, Product product, int level, int n, const std::vector<TexelId>& ids,
-                     const Truth& truth, double target) {
+void checkContainers(Context& cx, Product product, int level, int n, LevelReference& ref, double target) {
   const int k = std::max(level, 0);
   for (const ManifestFile& f : cx.manifest.files) {
     if (f.product != product || !f.image_format || !isContainer(*f.image_format)) continue;
@@ -312,16 +350,19 @@ void checkContainers(Context& cx, Product product, int level, int n, const std::
       const std::vector<CubeMap>& levels = containerLevels(cx, f);
       if (k >= int(levels.size()) || levels[k].size != n)
         throw std::runtime_error(f.path + ": holds no level " + std::to_string(k) + " of face size " + std::to_string(n));
+      const reference::LevelSample sample = ref.sample(levels[k]);
+      const std::vector<TexelId>& ids = sample.ids;
       double q = 0;
       std::string how = "on these texels";
-      Truth stored = truth;
+      Truth stored = ref.at(ids);
       const bool env = *f.image_format == ImageFormat::Env;
       if (env) {  // RGBD PNGs, Babylon's preset: the reference as they hold it
         ReadCube rgbd;
         rgbd.ldr = true, rgbd.preset = ldrPreset(PngPreset::Babylon);
-        std::tie(stored, q) = storedTruth(truth, FileGroup{ImageFormat::Png, OutputLayout::Faces, "uint8", {}}, rgbd);
+        std::tie(stored, q) =
+            storedTruth(stored, sample.weight, FileGroup{ImageFormat::Png, OutputLayout::Faces, "uint8", {}}, rgbd);
       }
-      const reference::TexelErrors e = reference::compareTexels(levels[k], ids, stored);
+      const reference::TexelErrors e = reference::compareTexels(levels[k], sample, stored);
       if (!env && f.json.contains("level_info"))
         q = storageOnTexels(f.json["level_info"][k], cx.opt.texels, ids.size() == size_t(6) * n * n, e.mean_truth, how);
       c.error = e.rel_rmse, c.worst = e.max_rel_error, c.compared = ids.size();
@@ -334,9 +375,8 @@ void checkContainers(Context& cx, Product product, int level, int n, const std::
 }
 
 // Compares every file group of one cube product level against its reference values.
-void checkCubeLevel(Context& cx, Product product, int level, int n, const std::vector<TexelId>& ids,
-                    const Truth& truth, double target) {
-  checkContainers(cx, product, level, n, ids, truth, target);
+void checkCubeLevel(Context& cx, Product product, int level, int n, LevelReference& ref, double target) {
+  checkContainers(cx, product, level, n, ref, target);
   const auto groups = groupsOf(cx.manifest.files, product, level);
   if (groups.empty() && !hasContainer(cx.manifest.files, product) && !hasEnv(cx.manifest.files))
     cx.report.problems.push_back(std::string(name(product)) + (level >= 0 ? " level " + std::to_string(level) : "") +
@@ -352,8 +392,10 @@ void checkCubeLevel(Context& cx, Product product, int level, int n, const std::v
         cx.report.notes.push_back(g.label() + ": a lat-long resample of the cube; checked for finite values only");
         continue;
       }
-      const auto [t, q] = storedTruth(truth, g, rc);
-      const reference::TexelErrors e = reference::compareTexels(rc.cube, ids, t);
+      const reference::LevelSample sample = ref.sample(rc.cube);
+      const std::vector<TexelId>& ids = sample.ids;
+      const auto [t, q] = storedTruth(ref.at(ids), sample.weight, g, rc);
+      const reference::TexelErrors e = reference::compareTexels(rc.cube, sample, t);
       c.error = e.rel_rmse, c.worst = e.max_rel_error, c.compared = ids.size();
       c.worst_at = ids.empty() ? "" : texelName(ids[e.worst]);
       c.target = target + q;
@@ -374,17 +416,12 @@ void checkSpecular(Context& cx) {
   for (const ManifestLevel& lv : sp.levels) {
     const int level = lv.level, n = lv.face_size;
     const double alpha = lv.alpha;
-    const auto ids = reference::texelSubset(n, size_t(cx.opt.texels), 16);
-    cx.say("specular level " + std::to_string(level) + ": reference on " + std::to_string(ids.size()) + " texels");
-    Truth truth;
-    if (alpha == 0 && cx.env.inputCube()) {
-      truth = reference::boxFilteredTexels(cx.env.cube, n, ids);
-    } else if (alpha == 0) {
-      truth = reference::boxFilteredTexels(cx.env.image, n, ids);
-    } else {
-      truth = reference::prefilteredTexels(cx.src(), n, alpha, ids);
-    }
-    checkCubeLevel(cx, Product::Specular, level, n, ids, truth, sp.error_target);
+    LevelReference ref(cx, "specular level " + std::to_string(level), lv.sample_bright_texels, [&cx, n, alpha](const std::vector<TexelId>& ids) {
+      if (alpha == 0 && cx.env.inputCube()) return reference::boxFilteredTexels(cx.env.cube, n, ids);
+      if (alpha == 0) return reference::boxFilteredTexels(cx.env.image, n, ids);
+      return reference::prefilteredTexels(cx.src(), n, alpha, ids);
+    });
+    checkCubeLevel(cx, Product::Specular, level, n, ref, sp.error_target);
   }
 }
 
@@ -392,12 +429,12 @@ void checkIrradiance(Context& cx) {
   const ManifestIrradiance& ir = *cx.manifest.products.irradiance;
   if (ir.cube_written) {  // irradiance.form may have written SH9 alone
     const int n = ir.cube_size;
-    const auto ids = reference::texelSubset(n, size_t(cx.opt.texels), 16);
-    cx.say("irradiance: reference on " + std::to_string(ids.size()) + " texels");
     // The cosine lobe is the GGX lobe at alpha 1 (host/stages/irradiance.h), and the reference normalises by the same
     // sum.
-    const Truth truth = reference::prefilteredTexels(cx.src(), n, 1.0, ids);
-    checkCubeLevel(cx, Product::Irradiance, -1, n, ids, truth, ir.error_target);
+    LevelReference ref(cx, "irradiance", ir.sample_bright_texels, [&cx, n](const std::vector<TexelId>& ids) {
+      return reference::prefilteredTexels(cx.src(), n, 1.0, ids);
+    });
+    checkCubeLevel(cx, Product::Irradiance, -1, n, ref, ir.error_target);
   }
 
   if (!ir.sh9_irradiance) return;
