@@ -86,7 +86,7 @@ TEST(AutoChoices, FormatAutoIsTheLeanestEncodingWithinItsShareOfTheTarget) {
   const json sunny = bakeOne("auto_format_sun", sky(true), formats);
   for (const json* m : {&soft, &sunny}) {
     const json& choice = (*m)["products"]["specular"]["format_choice"].at(0);
-    ASSERT_EQ(choice["trials"].size(), 4u);
+    ASSERT_GE(choice["trials"].size(), 3u);  // float only when nothing leaner meets the limit
     const std::string chosen = choice["chosen"];
     std::uint64_t chosenBytes = 0;
     for (const json& t : choice["trials"])
@@ -109,6 +109,33 @@ TEST(AutoChoices, FormatAutoIsTheLeanestEncodingWithinItsShareOfTheTarget) {
     const fs::path dir = fs::temp_directory_path() / (std::string("envbake_") + job) / "out" / "j";
     const test::CommandResult v = test::runEnvbake("verify -q " + dir.string());
     EXPECT_EQ(v.code, 0) << v.output;
+  }
+}
+
+// levels: auto drops the tail where the last level kept, read where the dropped level's texels lie, is within the
+// target of it: a constant map keeps level 0 alone, a sun sky keeps every level, and the glTF light (which reads lod
+// from the mip count) keeps the full chain. verify checks each dropped level read from the last one kept.
+TEST(AutoChoices, LevelsAutoCutsTheTailOnlyWhereTheLastLevelStandsForIt) {
+  const std::string cut = "    cube_size: 32\n    specular: {levels: auto}\n    gltf_light: false\n";
+  const json flat = bakeOne("auto_levels_flat", "{procedural: constant, width: 256, value: [0.5, 0.6, 0.7]}", cut);
+  const json sunny = bakeOne("auto_levels_sun", sky(true), cut);
+  const json light = bakeOne("auto_levels_light", sky(false), "    cube_size: 32\n    specular: {levels: auto}\n");
+  const json& f = flat["products"]["specular"];
+  EXPECT_EQ(f["levels_auto"]["full_count"], 3);  // 32, 16, 8
+  EXPECT_EQ(f["levels_auto"]["stored"], 1);
+  EXPECT_EQ(f["level_count"], 1);
+  EXPECT_EQ(f["levels_auto"]["dropped"].size(), 2u);
+  for (const json& file : flat["files"]) EXPECT_NE(file.value("level", 0), 1) << file["path"];
+  const json& s = sunny["products"]["specular"];
+  EXPECT_EQ(s["levels_auto"]["stored"], s["levels_auto"]["full_count"]);
+  EXPECT_GT(s["levels_auto"]["trials"][0]["read_error"].get<double>(), 0.01);
+  EXPECT_EQ(light["products"]["specular"]["levels_auto"]["stored"], 3);
+  EXPECT_NE(light["products"]["specular"]["levels_auto"]["why"].get<std::string>().find("glTF light"), std::string::npos);
+  for (const char* job : {"auto_levels_flat", "auto_levels_sun"}) {
+    const fs::path dir = fs::temp_directory_path() / (std::string("envbake_") + job) / "out" / "j";
+    const test::CommandResult v = test::runEnvbake("verify " + dir.string());
+    EXPECT_EQ(v.code, 0) << v.output;
+    if (std::string(job) == "auto_levels_flat") EXPECT_NE(v.output.find("read as level 2"), std::string::npos) << v.output;
   }
 }
 

@@ -165,3 +165,11 @@ TEST(JobSchema, FormatAutoChoosesAmongEncodings) {
     EXPECT_NE(allErrors(bad).find(message), std::string::npos) << entry << ": " << allErrors(bad);
   }
 }
+
+TEST(JobSchema, LevelsAuto) {
+  const ParsedJobFile p = parse("jobs:\n  - name: a\n    input: {procedural: sky}\n    specular: {levels: auto}\n");
+  ASSERT_TRUE(p.ok()) << allErrors(p);
+  EXPECT_TRUE(p.file.jobs.at(0).specular_settings.levels_auto);
+  EXPECT_EQ(p.file.jobs.at(0).specular_settings.levels, 0);  // the chain down to min_face_size, then cut
+  EXPECT_FALSE(parse("jobs:\n  - name: a\n    input: {procedural: sky}\n").file.jobs.at(0).specular_settings.levels_auto);
+}

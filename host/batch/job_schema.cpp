@@ -515,7 +515,8 @@ void readInput(Reader& r, const YAML::Node& jn, const std::string& k, const fs::
 
 void readSpecular(Reader& r, const YAML::Node& sp, const std::string& k, SpecularSettings& ss) {
   const std::string sk = k + ".specular.";
-  if (sp["levels"]) r.integer(sp["levels"], sk + "levels", ss.levels, 1, 13);
+  if (sp["levels"] && sp["levels"].IsScalar() && sp["levels"].Scalar() == "auto") ss.levels_auto = true;
+  else if (sp["levels"]) r.integer(sp["levels"], sk + "levels", ss.levels, 1, 13);
   if (sp["min_face_size"] && r.integer(sp["min_face_size"], sk + "min_face_size", ss.min_face_size, 1, 4096) &&
       (ss.min_face_size & (ss.min_face_size - 1)))
     r.error(sp["min_face_size"], sk + "min_face_size", std::to_string(ss.min_face_size) + " is not a power of two");

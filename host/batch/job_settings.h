@@ -75,6 +75,7 @@ struct InputSpec {
 
 struct SpecularSettings {
   int levels = 0;  // 0: from cube_size down to min_face_size
+  bool levels_auto = false;  // levels: auto: that chain, its tail cut by content (host/stages/chain_tail_by_content.h)
   int min_face_size = 8;
   double error_target = 0.01;  // relative RMSE the rule aims at
   int samples = 0;             // > 0 forces the FIS draw count of every level

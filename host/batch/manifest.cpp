@@ -46,6 +46,10 @@ ManifestSpecular specularOf(const json& s) {
   for (const json& lv : s.at("levels"))
     r.levels.push_back({lv.at("level").get<int>(), lv.at("face_size").get<int>(), lv.at("roughness").get<double>(),
                         lv.at("alpha").get<double>(), text(lv, "method"), brightOf(lv)});
+  if (s.contains("levels_auto") && s["levels_auto"].contains("dropped"))
+    for (const json& d : s["levels_auto"]["dropped"])
+      r.dropped.push_back({d.at("level").get<int>(), d.at("face_size").get<int>(), d.at("read_from").get<int>(),
+                           d.at("roughness").get<double>(), d.at("alpha").get<double>()});
   return r;
 }
 

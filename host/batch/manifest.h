@@ -60,9 +60,16 @@ struct ManifestLevel {
   std::optional<std::vector<int>> sample_bright_texels;
 };
 
+// A level levels: auto dropped (host/stages/chain_tail_by_content.h): read from the last level stored.
+struct ManifestDroppedLevel {
+  int level = 0, face_size = 0, read_from = 0;
+  double roughness = 0, alpha = 0;
+};
+
 struct ManifestSpecular {
   double error_target = 0.01;
   std::vector<ManifestLevel> levels;
+  std::vector<ManifestDroppedLevel> dropped;  // specular.levels_auto.dropped
 };
 
 struct ManifestIrradiance {

@@ -60,6 +60,7 @@ json productSettingsJson(const Job& job) {
   const RoughnessMapping m = job.specular_settings.roughness_mapping;
   if (job.specular && m != RoughnessMapping::Envbake) j["specular"]["roughness_mapping"] = name(m);
   if (!job.gltf_light) j["gltf_light"] = false;  // only when off, for the same reason
+  if (job.specular && job.specular_settings.levels_auto) j["specular"]["levels"] = "auto";
   if (job.irradiance && job.irradiance_settings.form != IrradianceForm::Both)
     j["irradiance"]["form"] = name(job.irradiance_settings.form);
   return j;

@@ -473,7 +473,7 @@ CLI::App* addChartCommand(CLI::App& app, std::string& jobFile, std::string& devi
 CLI::App* addVerifyCommand(CLI::App& app, std::vector<std::string>& dirs, VerifyOptions& v, bool& quiet) {
   auto* verify = app.add_subcommand(
       "verify", "Check a finished bake against the CPU reference from its files alone: every product's level on a "
-                "fixed subset of texels (face centres, edges, corners); exit 1 when a level misses the manifest's "
+                "stratified sample of texels (every bright one; corners, edges, interior); exit 1 when a level misses the manifest's "
                 "error target or a file is missing or not finite, 2 when there is no readable manifest");
   verify->add_option("JOBDIR", dirs, "a job's output folder, e.g. out/demo (or its manifest.json); repeatable")
       ->required();

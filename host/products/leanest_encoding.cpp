@@ -96,8 +96,15 @@ std::vector<OutputFormat> chooseLeanestEncodings(const std::vector<OutputFormat>
       out.push_back(f);
       continue;
     }
+    // Float is encoded only when nothing leaner meets the limit: it keeps every bit of half and compresses to more
+    // bytes than any other (937 kB against half's 65 kB on an overcast sky's chain), and its encoding is the slowest.
     std::vector<Trial> trials;
-    for (StoredEncoding e : f.auto_among) trials.push_back(tryEncoding(e, levels));
+    for (StoredEncoding e : f.auto_among)
+      if (e != StoredEncoding::Float) trials.push_back(tryEncoding(e, levels));
+    const bool floatAllowed =
+        std::find(f.auto_among.begin(), f.auto_among.end(), StoredEncoding::Float) != f.auto_among.end();
+    const bool leanerMeets = std::any_of(trials.begin(), trials.end(), [&](const Trial& t) { return t.worst <= limit; });
+    if (floatAllowed && !leanerMeets) trials.push_back(tryEncoding(StoredEncoding::Float, levels));
     const StoredEncoding chosen = leanest(trials, limit);
     json record{{"requested", "auto"}, {"among", json::array()}, {"error_limit", limit},
                 {"share_of_target", kPixelErrorShare}, {"trials", json::array()}, {"chosen", name(chosen)},

@@ -3,7 +3,8 @@
 // again, is within kPixelErrorShare of the product's error target (host/products/container_files.h): the luminance
 // relRMSE of the stored level against the floats over every texel (host/products/storage_error.h), which includes
 // clipping at an encoding's top. Float stores the floats exactly and ends the list when it is allowed; when no
-// allowed encoding meets the limit, the one with the smallest worst-level error.
+// allowed encoding meets the limit, the one with the smallest worst-level error. Float is tried only when no leaner
+// encoding met the limit (it compresses to more bytes than half, which it holds bit for bit), and is then chosen.
 //
 // One encoding for the whole product, not per level: an engine uploads a product's levels into one texture, whose
 // mips share a pixel format and a decode. The bytes are those of the six face files of every level, encoded in

@@ -4,6 +4,7 @@
 #include "products/specular_product.h"
 
 #include "products/leanest_encoding.h"
+#include "stages/chain_tail_by_content.h"
 #include "reference/level_sample.h"
 
 #include <algorithm>
@@ -23,9 +24,10 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain& chain, RoughnessMapping m) {
+// count: the full chain's level count, which the roughness mapping's lod counts (levels: auto may store fewer).
+json levelJson(const SpecularLevel& lv, const MapStats& st, const SpecularChain& chain, RoughnessMapping m, int count) {
   const LevelPlan& p = lv.plan;
-  const int count = int(chain.levels.size()), n0 = chain.levels.front().plan.face_size;
+  const int n0 = chain.levels.front().plan.face_size;
   json j{{"level", p.level}, {"face_size", p.face_size}, {"roughness", p.roughness}, {"alpha", p.alpha},
          {"engine_lod", engineLod(m, p.roughness, count, n0)},
          {"roughness_clamped", levelClamped(m, p.level, count, n0)},
@@ -143,6 +145,47 @@ void warnAboveTarget(const SpecularChain& chain, double target, std::vector<std:
     }
 }
 
+// Why levels: auto keeps the full chain, or "" where it may cut the tail: every reader of the files must take K from
+// the manifest (envbake's mapping), not from the mip count (an engine preset, the glTF light).
+std::string fullChainReason(const Job& job) {
+  if (job.specular_settings.roughness_mapping != RoughnessMapping::Envbake)
+    return "the " + std::string(name(job.specular_settings.roughness_mapping)) + " mapping reads lod from the mip count";
+  for (const OutputFormat& f : job.formats)
+    if (f.engine != Engine::None) return "the " + std::string(name(f.engine)) + " preset reads lod from the mip count";
+  if (job.gltf_light) return "the glTF light reads lod from the mip count (gltf_light: false lets levels: auto cut)";
+  return "";
+}
+
+// levels: auto (host/stages/chain_tail_by_content.h): the chain's tail cut where the last level kept stands for the
+// levels dropped within the target; the manifest's record of it.
+json cutChainTail(const Job& job, SpecularChain& chain) {
+  const int full = int(chain.levels.size());
+  json j{{"requested", "auto"}, {"full_count", full}};
+  if (const std::string why = fullChainReason(job); !why.empty()) {
+    j.update({{"stored", full}, {"why", "the full chain: " + why}});
+    return j;
+  }
+  std::vector<const CubeMap*> cubes;
+  std::vector<double> estimates;
+  for (const SpecularLevel& lv : chain.levels)
+    cubes.push_back(&lv.cube), estimates.push_back(lv.plan.method == LevelMethod::Footprint ? 0 : lv.plan.estimated_error);
+  const ChainTailChoice c = chooseChainTail(cubes, estimates, job.specular_settings.error_target);
+  j.update({{"stored", c.stored}, {"error_target", c.target}, {"ms", c.ms}, {"trials", json::array()},
+            {"dropped", json::array()},
+            {"rule", "drop level k when the last level kept, read at k's texel centres, is within error_target of k "
+                     "with k's own estimate added; sample at lod = r (full_count - 1), clamped to the levels stored"}});
+  for (const ChainTailTrial& t : c.trials)
+    j["trials"].push_back({{"level", t.level}, {"read_from", t.read_from}, {"read_error", t.read_error},
+                           {"estimated_rel_rmse", t.estimate}});
+  for (int k = c.stored; k < full; ++k) {
+    const LevelPlan& p = chain.levels[size_t(k)].plan;
+    j["dropped"].push_back({{"level", k}, {"face_size", p.face_size}, {"roughness", p.roughness}, {"alpha", p.alpha},
+                            {"read_from", c.stored - 1}});
+  }
+  chain.levels.resize(size_t(c.stored));
+  return j;
+}
+
 // cube_size: auto sizes level 0 by the map's content (host/stages/cube_size_by_content.h) below the cap, keeping the
 // cap's level count (its roughness steps), so the search goes no lower than a last level of one texel; a full chain
 // (min_face_size 1, as Babylon and Unreal sample) follows the size down to 1. A size the job gives is not searched.
@@ -178,7 +221,8 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
     // What the irradiance product reads of it, and no more: the finer pyramid levels are freed before the writing.
     out.source = pyramidTail(cx.cl, out.source, kIrradianceQuadratureFace);
   }
-  const int n0 = out.chain.levels.front().plan.face_size;
+  const int n0 = out.chain.levels.front().plan.face_size, lodCount = int(out.chain.levels.size());
+  const std::optional<json> levelsAuto = s.levels_auto ? std::optional<json>(cutChainTail(cx.job, out.chain)) : std::nullopt;
   out.result.timings_ms.push_back({"specular", sw.lapMs()});
   warnLevelCount(out.chain, s.roughness_mapping, n0, out.result.warnings);
   warnAboveTarget(out.chain, s.error_target, out.result.warnings);
@@ -195,7 +239,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
                      {{"product", "specular"}, {"level", lv.plan.level}, {"roughness", lv.plan.roughness},
                       {"alpha", lv.plan.alpha}},
                      files, out.result.warnings);
-    levels.push_back(levelJson(lv, cx.env.stats, out.chain, s.roughness_mapping));
+    levels.push_back(levelJson(lv, cx.env.stats, out.chain, s.roughness_mapping, lodCount));
   }
   out.result.addFiles(files);
   std::vector<ContainerLevel> containerLevels;
@@ -206,6 +250,7 @@ SpecularProduct bakeSpecularProduct(const ProductContext& cx) {
   out.result.timings_ms.push_back({"write", sw.lapMs()});
   out.result.section = sectionJson(cx, out.size_choice, out.chain, levels);
   if (!encodingChoices.empty()) out.result.section["format_choice"] = encodingChoices;
+  if (levelsAuto) out.result.section["levels_auto"] = *levelsAuto;
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include "stages/cdf.h"
 #include "tools/cmgen_levels.h"
 #include "core/conventions.h"
+#include "core/cube_sampling.h"
 #include "io/exr_writer.h"
 #include "io/file_reading.h"
 #include "batch/path_template.h"
@@ -411,6 +412,8 @@ void checkCubeLevel(Context& cx, Product product, int level, int n, LevelReferen
   }
 }
 
+void checkDroppedLevel(Context& cx, const ManifestDroppedLevel& d, int lastFaceSize);
+
 void checkSpecular(Context& cx) {
   const ManifestSpecular& sp = *cx.manifest.products.specular;
   for (const ManifestLevel& lv : sp.levels) {
@@ -422,6 +425,44 @@ void checkSpecular(Context& cx) {
       return reference::prefilteredTexels(cx.src(), n, alpha, ids);
     });
     checkCubeLevel(cx, Product::Specular, level, n, ref, sp.error_target);
+  }
+  for (const ManifestDroppedLevel& d : sp.dropped)
+    for (const ManifestLevel& lv : sp.levels)
+      if (lv.level == d.read_from) checkDroppedLevel(cx, d, lv.face_size);
+}
+
+// A level levels: auto dropped: each file group of the last level stored, read at the dropped level's texel centres
+// (seamless bilinear, as a GPU clamping lod reads its last mip), against the dropped level's reference.
+void checkDroppedLevel(Context& cx, const ManifestDroppedLevel& d, int lastFaceSize) {
+  const int n = d.face_size;
+  const double alpha = d.alpha;
+  LevelReference ref(cx, "specular level " + std::to_string(d.level) + " (dropped)", std::nullopt,
+                     [&cx, n, alpha](const std::vector<TexelId>& ids) {
+                       return reference::prefilteredTexels(cx.src(), n, alpha, ids);
+                     });
+  for (const FileGroup& g : groupsOf(cx.manifest.files, Product::Specular, d.read_from)) {
+    VerifyCheck check;
+    check.product = "specular", check.level = d.level, check.measure = "relRMSE";
+    check.files = g.label() + " read as level " + std::to_string(d.level);
+    record(cx, check, [&](VerifyCheck& c) {
+      const ReadCube rc = readGroup(cx.dir, g, lastFaceSize);
+      if (!rc.comparable) throw std::runtime_error("a lat-long resample of the cube: not read as a dropped level");
+      CubeMap read(n);
+      for (int f = 0; f < 6; ++f)
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i) {
+            const Rgb3 v = sampleCube(rc.cube, cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+            float* t = read.at(f, i, j);
+            t[0] = float(v.r), t[1] = float(v.g), t[2] = float(v.b);
+          }
+      const reference::LevelSample sample = ref.sample(read);
+      const auto [t, q] = storedTruth(ref.at(sample.ids), sample.weight, g, rc);
+      const reference::TexelErrors e = reference::compareTexels(read, sample, t);
+      c.error = e.rel_rmse, c.worst = e.max_rel_error, c.compared = sample.ids.size();
+      c.worst_at = sample.ids.empty() ? "" : texelName(sample.ids[e.worst]);
+      c.target = cx.manifest.products.specular->error_target + q;
+      c.note = "levels: auto dropped it; read from level " + std::to_string(d.read_from);
+    });
   }
 }
 

@@ -3,10 +3,12 @@
 // then recomputes a deterministic subset of every product's texels with the CPU reference (host/reference/) and
 // compares:
 //
-//   specular level k   luminance relRMSE and worst texel (docs/conventions.md "Error") on reference::texelSubset (face
-//                      centres, edges and corners; every texel at face 16 and below); level 0 against the box
-//                      filter of the source, levels k >= 1 against the brute-force GGX prefilter. Target: the
-//                      manifest's products.specular.error_target.
+//   specular level k   luminance relRMSE and worst texel (docs/conventions.md "Error"), estimated on
+//                      reference::levelSample (the level's bright texels, listed in the manifest, in full; corners,
+//                      edges and interior weighted by what they stand for; every texel at face 16 and below); level
+//                      0 against the box filter of the source, levels k >= 1 against the brute-force GGX
+//                      prefilter. A level levels: auto dropped: the last level kept, read where its texels lie.
+//                      Target: the manifest's products.specular.error_target.
 //   irradiance cube    the same, against the cosine-lobe reference (GGX at alpha 1). Target: products.irradiance.
 //                      error_target (1% when the manifest predates it).
 //   SH9                the manifest's irradiance coefficients against reference::projectSh9: the largest
