@@ -46,4 +46,16 @@ Rgb3 sampleCube(const CubeMap& c, Vec3 d) {
   return (1 - ft) * ((1 - fs) * t00 + fs * t10) + ft * ((1 - fs) * t01 + fs * t11);
 }
 
+CubeMap readAtTexelCentres(const CubeMap& c, int n) {
+  CubeMap read(n);
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Rgb3 v = sampleCube(c, cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
+        float* t = read.at(f, i, j);
+        t[0] = float(v.r), t[1] = float(v.g), t[2] = float(v.b);
+      }
+  return read;
+}
+
 }  // namespace envbake

@@ -55,8 +55,7 @@ LevelSample levelSample(int n, const std::vector<int>& bright, size_t subset, in
   for (size_t k = 0; k < std::min(bright.size(), subset / 2); ++k)
     if (bright[k] >= 0 && size_t(bright[k]) < all.size() && !isBright[size_t(bright[k])])
       isBright[size_t(bright[k])] = 1, s.ids.push_back(all[size_t(bright[k])]);
-  s.bright = s.ids.size();
-  s.weight.assign(s.bright, 1.0);
+  s.weight.assign(s.ids.size(), 1.0);
   const auto index = [n](const TexelId& t) { return (size_t(t.face) * n + t.j) * n + t.i; };
   std::array<double, 3> inLevel{}, compared{};
   for (size_t k = 0; k < all.size(); ++k)

@@ -31,8 +31,7 @@ inline constexpr double kBrightOverMean = 4.0;
 
 struct LevelSample {
   std::vector<TexelId> ids;
-  std::vector<double> weight;  // the level's texels each stands for (1 where every texel is compared)
-  size_t bright = 0;           // how many of ids (the first ones) are the bright stratum
+  std::vector<double> weight;  // the level's texels each stands for (1 for the bright ones, and where every texel is)
 };
 
 // The bright stratum of a level: its texels above kBrightOverMean times its mean luminance, brightest first, at most

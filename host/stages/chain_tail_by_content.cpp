@@ -9,17 +9,14 @@
 namespace envbake {
 
 double readBackError(const CubeMap& stored, const CubeMap& wanted) {
-  const int n = wanted.size;
+  const CubeMap read = readAtTexelCentres(stored, wanted.size);
   double se = 0, sum = 0;
-  for (int f = 0; f < 6; ++f)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const Rgb3 c = sampleCube(stored, cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
-        const Rgb3 w = cubeTexel(wanted, f, i, j);
-        const double y = luminance(c.r, c.g, c.b), t = luminance(w.r, w.g, w.b);
-        se += (y - t) * (y - t), sum += t;
-      }
-  const double texels = 6.0 * n * n, mean = sum / texels;
+  for (size_t t = 0; t < wanted.rgb.size(); t += 3) {
+    const double y = luminance(read.rgb[t], read.rgb[t + 1], read.rgb[t + 2]);
+    const double w = luminance(wanted.rgb[t], wanted.rgb[t + 1], wanted.rgb[t + 2]);
+    se += (y - w) * (y - w), sum += w;
+  }
+  const double texels = double(wanted.rgb.size() / 3), mean = sum / texels;
   return mean > 0 ? std::sqrt(se / texels) / mean : 0.0;
 }
 

@@ -247,8 +247,9 @@ struct Context {
   }
 };
 
-// One level's reference values, computed on first use and kept per texel: each file is compared on a sample drawn
-// from its own texels (reference/level_sample.h), and costs only the texels no file of the level asked for before.
+// One level's reference values, computed on first use and kept per texel, so that a file whose sample differs from
+// another's (one drawn from its own texels where the manifest lists no bright stratum, reference/level_sample.h)
+// costs only the texels no file of the level asked for before.
 class LevelReference {
  public:
   using Compute = std::function<Truth(const std::vector<TexelId>&)>;
@@ -447,14 +448,7 @@ void checkDroppedLevel(Context& cx, const ManifestDroppedLevel& d, int lastFaceS
     record(cx, check, [&](VerifyCheck& c) {
       const ReadCube rc = readGroup(cx.dir, g, lastFaceSize);
       if (!rc.comparable) throw std::runtime_error("a lat-long resample of the cube: not read as a dropped level");
-      CubeMap read(n);
-      for (int f = 0; f < 6; ++f)
-        for (int j = 0; j < n; ++j)
-          for (int i = 0; i < n; ++i) {
-            const Rgb3 v = sampleCube(rc.cube, cubeDirection(f, texelCoord(i, n), texelCoord(j, n)));
-            float* t = read.at(f, i, j);
-            t[0] = float(v.r), t[1] = float(v.g), t[2] = float(v.b);
-          }
+      const CubeMap read = readAtTexelCentres(rc.cube, n);
       const reference::LevelSample sample = ref.sample(read);
       const auto [t, q] = storedTruth(ref.at(sample.ids), sample.weight, g, rc);
       const reference::TexelErrors e = reference::compareTexels(read, sample, t);
