@@ -9,6 +9,19 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+# scripts/test --sanitize: every target built with AddressSanitizer and UndefinedBehaviorSanitizer (docs/reliability.md).
+# scripts/fuzz: the fuzz targets in tests/fuzz/ (clang's libFuzzer), the core built with the same sanitizers.
+option(ENVBAKE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(ENVBAKE_FUZZ "Build the libFuzzer targets (tests/fuzz/, clang only)" OFF)
+if(ENVBAKE_SANITIZE OR ENVBAKE_FUZZ)
+  set(ENVBAKE_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_compile_options(${ENVBAKE_SANITIZER_FLAGS})
+  add_link_options(${ENVBAKE_SANITIZER_FLAGS})
+endif()
+if(ENVBAKE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(OpenCL REQUIRED)
 find_package(OpenImageIO REQUIRED)
 # Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV's headers are not installed.
@@ -99,4 +112,7 @@ endif()
 option(ENVBAKE_BENCH "Build the benchmarks" ON)
 if(ENVBAKE_BENCH)
   add_subdirectory(bench)
+endif()
+if(ENVBAKE_FUZZ OR ENVBAKE_TESTS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -12,5 +12,15 @@ target_compile_definitions(envbake_tests PRIVATE
   ENVBAKE_EXE="$<TARGET_FILE:envbake>"
   ENVBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(envbake_tests envbake)
+if(ENVBAKE_SANITIZE)
+  # AddressSanitizer reserves terabytes of address space, so a test under ulimit -v cannot run there.
+  target_compile_definitions(envbake_tests PRIVATE ENVBAKE_SANITIZED=1)
+endif()
 # A test that skips (a full-size map that is not there) shows as "Skipped", with its reason in the log.
-gtest_discover_tests(envbake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# Under the sanitizers (scripts/test --sanitize) the host code runs 2-3 times slower.
+if(ENVBAKE_SANITIZE)
+  set(_test_timeout 1200)
+else()
+  set(_test_timeout 300)
+endif()
+gtest_discover_tests(envbake_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${_test_timeout} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

@@ -205,7 +205,8 @@ TEST(Batch, FilesAreByteIdenticalWhateverTheThreadCount) {
   ASSERT_EQ(run("bake --jobs 3 " + (d / "b" / "b.yaml").string()), 0);
   size_t compared = 0;
   for (const auto& e : fs::recursive_directory_iterator(d / "out")) {
-    if (!e.is_regular_file() || e.path().filename() == "manifest.json" || e.path().filename() == "report.json") continue;
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file() || name == "manifest.json" || name == "report.json" || name == ".envbake.lock") continue;
     const fs::path other = d / "b" / "out" / fs::relative(e.path(), d / "out");
     ASSERT_TRUE(fs::exists(other)) << other;
     EXPECT_EQ(bytes(e.path()), bytes(other)) << e.path();

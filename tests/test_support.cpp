@@ -1,6 +1,12 @@
 #include "test_support.h"
 
+#include <fcntl.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <fstream>
+#include <iterator>
 
 #include <algorithm>
 #include <array>
@@ -50,6 +56,48 @@ CommandResult runShell(const std::string& command) {
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+Spawned spawnEnvbake(const std::vector<std::string>& args, const std::filesystem::path& log,
+                     const std::vector<std::string>& env) {
+  // Everything the child needs is made before fork: the test process has other threads (the OpenCL driver's), so
+  // the child may only call async-signal-safe functions.
+  std::vector<std::string> argv{ENVBAKE_EXE}, envv(env);
+  argv.insert(argv.end(), args.begin(), args.end());
+  for (char** e = environ; *e; ++e) envv.push_back(*e);  // the extra entries first: they win
+  std::vector<char*> a, v;
+  for (std::string& x : argv) a.push_back(x.data());
+  for (std::string& x : envv) v.push_back(x.data());
+  a.push_back(nullptr), v.push_back(nullptr);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(fd, 1), ::dup2(fd, 2);
+    ::execve(a[0], a.data(), v.data());
+    ::_exit(127);
+  }
+  ::close(fd);
+  return Spawned{pid, log};
+}
+
+int waitExit(const Spawned& p) {
+  int status = 0;
+  while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string readText(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+bool waitForLog(const Spawned& p, const std::string& text, double seconds) {
+  for (int i = 0; i < int(seconds * 50); ++i) {
+    if (readText(p.log).find(text) != std::string::npos) return true;
+    ::usleep(20000);
+  }
+  return false;
 }
 
 std::filesystem::path scratchFolder(const std::string& name) {

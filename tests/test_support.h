@@ -41,6 +41,21 @@ CommandResult runShell(const std::string& command);
 // Runs the envbake executable with `args` (a shell fragment) and collects its output.
 CommandResult runEnvbake(const std::string& args);
 
+// An envbake process started in the background, its stdout and stderr going to `log` (for the signal and lock
+// tests, which act on it while it runs).
+struct Spawned {
+  int pid = -1;
+  std::filesystem::path log;
+};
+// env: extra NAME=VALUE entries for its environment.
+Spawned spawnEnvbake(const std::vector<std::string>& args, const std::filesystem::path& log,
+                     const std::vector<std::string>& env = {});
+// Waits for the process; its exit code, or 128 + the signal that ended it (as the shell reports it).
+int waitExit(const Spawned& p);
+// Waits until the log holds `text` (true) or `seconds` pass (false).
+bool waitForLog(const Spawned& p, const std::string& text, double seconds = 120);
+std::string readText(const std::filesystem::path& file);
+
 // Box-downsizes an equirect by an integer factor (plain texel average: a test input, not a product).
 EquirectImage downsize(const EquirectImage& img, int factor);
 

@@ -21,6 +21,8 @@
 #include "products/preview_product.h"
 #include "core/sha256.h"
 #include "products/specular_product.h"
+#include "batch/memory_estimate.h"
+#include "batch/stop_request.h"
 #include "core/stopwatch.h"
 
 namespace envbake {
@@ -150,7 +152,19 @@ void bakeProducts(const ProductContext& cx, const BakeRunOptions& run, Manifest&
                                          irradiance ? &irradiance->baked.cube : nullptr, dfg ? &dfg->lut : nullptr));
 }
 
+// Refuses, with the figures, a job whose estimated memory does not fit: a procedural input before it is made, a file
+// once its size is known (its read is bounded by the input limit, host/io/map_loader.h).
+void checkMemory(const ClRuntime& cl, const Job& job, int width, int height) {
+  checkJobFits(estimateJobMemory(job, width, height), memoryLimitsOf(cl.info()));
+}
+
 }  // namespace
+
+const char* statusName(const JobResult& r) {
+  if (r.not_started) return "not started";
+  if (r.interrupted) return "interrupted";
+  return !r.ok ? "FAILED" : r.skipped ? "skipped" : "baked";
+}
 
 JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const ProgressFn& progress,
                   const BakeRunOptions& run) {
@@ -183,7 +197,9 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
   JobResult res;
   res.name = job.name;
   const Stopwatch sw;
+  // Each stage begins only if no signal asked the batch to stop (host/batch/stop_request.h).
   auto stage = [&](const std::string& s) {
+    throwIfStopRequested();
     if (progress) progress(job.name, s);
   };
   Manifest m;
@@ -191,16 +207,24 @@ JobResult bakeJob(ClRuntime& cl, const JobFile& file, const Job& job, const Prog
     const fs::path dir = fs::path(file.output_dir) / job.name;
     res.output_dir = dir.string();
     stage(job.input.is_procedural ? "generate" : "load");
+    const ProceduralSpec& spec = job.input.procedural;
+    if (job.input.is_procedural) checkMemory(cl, job, spec.width, spec.width / 2);
     const Environment env = read();
+    if (!job.input.is_procedural) checkMemory(cl, job, env.image.width, env.image.height);
     m = manifestHeader(cl, file, job, env);
     removeManifest(dir / "manifest.json");
     bakeProducts(ProductContext{cl, job, env, dir, stage}, run, m);
     addBytes(m, dir);
     m.timings_ms["total"] = sw.ms();
     stage("manifest");
-    fs::create_directories(dir);
+    createFolder(dir);
     writeTextAtomically((dir / "manifest.json").string(), manifestJson(m).dump(2) + "\n");
     res.ok = true;
+  } catch (const StopRequested& e) {
+    res.interrupted = true;
+    res.error = e.what();
+  } catch (const fs::filesystem_error& e) {
+    res.error = ioErrorLine(e);
   } catch (const std::exception& e) {
     res.ok = false;
     res.error = e.what();

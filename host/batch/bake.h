@@ -19,10 +19,15 @@ struct JobResult {
   bool skipped = false;  // unchanged since the last bake: nothing was done
   std::string reason;    // why it ran or was skipped
   std::string error;  // one line, when !ok
+  bool interrupted = false;  // a signal stopped the batch (host/batch/stop_request.h) while this job ran
+  bool not_started = false;  // a signal stopped the batch before this job began
   double seconds = 0;
   std::vector<std::string> warnings;
   std::string output_dir;
 };
+
+// "baked", "skipped", "FAILED", "interrupted" or "not started".
+const char* statusName(const JobResult& r);
 
 using ProgressFn = std::function<void(const std::string& job, const std::string& stage)>;
 

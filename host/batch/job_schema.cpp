@@ -82,7 +82,7 @@ class Reader {
       return false;
     }
     for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string k = it->first.Scalar();
+      const std::string k = clipped(it->first.Scalar());
       if (std::find(known.begin(), known.end(), k) == known.end()) {
         std::string msg = "unknown key";
         if (auto s = closestKey(k, known); !s.empty()) msg += " (did you mean '" + s + "'?)";
@@ -142,8 +142,20 @@ class Reader {
       error(n, key, "expected a string, got " + describe(n));
       return false;
     }
+    if (n.Scalar().size() > kMaxJobFileString) {
+      error(n, key, "a string of " + std::to_string(n.Scalar().size()) + " characters, over the limit of " +
+                        std::to_string(kMaxJobFileString));
+      return false;
+    }
     out = n.Scalar();
     return true;
+  }
+
+  // A list no longer than `most` (the limits in job_schema.h); else false, with the error.
+  bool bounded(const YAML::Node& n, const std::string& key, size_t most) {
+    if (!n.IsSequence() || n.size() <= most) return true;
+    error(n, key, "a list of " + std::to_string(n.size()) + " entries, over the limit of " + std::to_string(most));
+    return false;
   }
 
   // One of allowed, by its name (host/batch/settings_enums.h); the message lists them in order.
@@ -216,8 +228,11 @@ class Reader {
     if (n.IsNull()) return "nothing";
     if (n.IsSequence()) return "a list";
     if (n.IsMap()) return "a map";
-    return "'" + n.Scalar() + "'";
+    return "'" + clipped(n.Scalar()) + "'";
   }
+
+  // A value as an error message quotes it: at most 80 characters.
+  static std::string clipped(const std::string& s) { return s.size() <= 80 ? s : s.substr(0, 77) + "..."; }
 
  private:
   std::string file_;
@@ -329,6 +344,7 @@ std::optional<OutputFormat> autoFormat(Reader& r, const YAML::Node& f, const std
       r.error(a, k + ".among", "expected a non-empty list of rgbm, rgbd, half, float, got " + Reader::describe(a));
       return std::nullopt;
     }
+    if (!r.bounded(a, k + ".among", kMaxJobFileList.among)) return std::nullopt;
     of.auto_among.clear();
     for (size_t i = 0; i < a.size(); ++i) {
       StoredEncoding e{};
@@ -453,6 +469,7 @@ void readFormats(Reader& r, const YAML::Node& n, const std::string& key, std::ve
                         Reader::describe(n));
     return;
   }
+  if (!r.bounded(n, key, kMaxJobFileList.formats)) return;
   out.clear();
   bool all = true;
   for (size_t i = 0; i < n.size(); ++i) {
@@ -649,14 +666,24 @@ std::vector<Job> readIncludes(Reader& r, const YAML::Node& inc, const fs::path& 
     r.error(inc, "include", "expected a list of job files");
     return included;
   }
+  if (!r.bounded(inc, "include", kMaxJobFileList.include)) return included;
+  // Depth and the files read in all, per top-level parse: a file that includes itself twice would otherwise read
+  // 2^depth files.
+  static thread_local int depth = 0;
+  static thread_local size_t filesRead = 0;
+  if (depth == 0) filesRead = 0;
   for (size_t i = 0; i < inc.size(); ++i) {
     std::string rel;
-    if (!r.string(inc[i], "include[" + std::to_string(i) + "]", rel)) continue;
+    const std::string key = "include[" + std::to_string(i) + "]";
+    if (!r.string(inc[i], key, rel)) continue;
     const fs::path ip = (base / rel).lexically_normal();
-    static thread_local int depth = 0;
-    if (depth > 8) {
-      r.error(inc[i], "include[" + std::to_string(i) + "]", "includes nest deeper than 8 (a cycle?)");
+    if (depth >= kMaxIncludeDepth) {
+      r.error(inc[i], key, "includes nest deeper than " + std::to_string(kMaxIncludeDepth) + " (a cycle?)");
       continue;
+    }
+    if (++filesRead > kMaxIncludedFiles) {
+      r.error(inc[i], key, "more than " + std::to_string(kMaxIncludedFiles) + " included files in all (a cycle?)");
+      break;
     }
     ++depth;
     ParsedJobFile sub = parseJobFile(ip.string());
@@ -726,6 +753,7 @@ ParsedJobFile parseJobText(const std::string& text, const std::string& path) {
     r.error(jobs, "jobs", "expected a non-empty list of jobs");
     return result;
   }
+  if (jobs && !r.bounded(jobs, "jobs", kMaxJobFileList.jobs)) return result;
   std::set<std::string> names;
   readJobs(r, jobs, defaults, base, names, result.file.jobs);
   for (Job& j : included) {
@@ -741,11 +769,17 @@ ParsedJobFile parseJobText(const std::string& text, const std::string& path) {
 
 ParsedJobFile parseJobFile(const std::string& path) {
   std::string text;
+  ParsedJobFile r;
+  r.file.path = path;
+  std::error_code ec;
+  if (const auto bytes = fs::file_size(path, ec); !ec && bytes > kMaxJobFileBytes) {
+    r.errors.push_back({path, 0, 0, "", "a job file of " + std::to_string(bytes) + " bytes, over the limit of " +
+                                            std::to_string(kMaxJobFileBytes) + "; nothing was read"});
+    return r;
+  }
   try {
     text = readFileBytes(path);
   } catch (const std::exception&) {
-    ParsedJobFile r;
-    r.file.path = path;
     r.errors.push_back({path, 0, 0, "", "cannot read the job file: " + unreadableReason(path)});
     return r;
   }

@@ -16,12 +16,23 @@
 //
 // Every problem is collected (file, line, column, key, what is wrong) before any job runs.
 #pragma once
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include "batch/job_settings.h"
 
 namespace envbake {
+
+// Bounds on what a job file may hold, each refused with its figure and the limit before it costs anything: the file's
+// size, a string's length (a path, a name), the lists' lengths, and includes (how deep, how many files in all).
+constexpr size_t kMaxJobFileBytes = size_t(16) << 20;
+constexpr size_t kMaxJobFileString = 4096;
+constexpr struct {
+  size_t jobs = 100000, formats = 64, include = 64, among = 16;
+} kMaxJobFileList;
+constexpr int kMaxIncludeDepth = 8;
+constexpr size_t kMaxIncludedFiles = 256;
 
 struct SchemaError {
   std::string file;

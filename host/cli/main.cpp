@@ -26,6 +26,8 @@
 
 #include "io/atomic_file.h"
 #include "batch/bake.h"
+#include "batch/job_lock.h"
+#include "batch/stop_request.h"
 #include "core/build_info.h"
 #include "tools/chart.h"
 #include "batch/job_schema.h"
@@ -268,6 +270,23 @@ class BatchRun {
     auto progressFn = [&](const std::string& name, const std::string& stage) { progress(index, name, stage); };
     std::optional<ReadAhead> ahead;
     if (index == 1 && first_.valid()) ahead = first_.get();
+    JobResult r;
+    r.name = j.name;
+    r.output_dir = (std::filesystem::path(file_.output_dir) / j.name).string();
+    try {
+      // One envbake at a time in a job folder (host/batch/job_lock.h): what it found before waiting may be stale.
+      const JobFolderLock lock(r.output_dir, [&](const std::string& line) { say("envbake: " + j.name + ": " + line); });
+      if (lock.waited()) ahead.reset();
+      r = bakeUnlocked(j, ahead, progressFn);
+    } catch (const StopRequested& e) {
+      r.interrupted = true, r.error = e.what();
+    } catch (const std::exception& e) {
+      r.error = e.what();
+    }
+    return r;
+  }
+
+  JobResult bakeUnlocked(const Job& j, std::optional<ReadAhead>& ahead, const ProgressFn& progressFn) {
     const UpToDate current = ahead ? ahead->current : opt_.force ? UpToDate{} : upToDate(file_, j, run_);
     const std::string& why = current.reason;
     JobResult r;
@@ -288,10 +307,19 @@ class BatchRun {
     return r;
   }
 
+  // Jobs are taken in order until a signal asks the batch to stop (host/batch/stop_request.h); those never begun
+  // are reported as not started.
   void work() {
     for (size_t k; (k = next_++) < jobs_.size();) {
-      JobResult r = bakeOne(*jobs_[k], k + 1);
-      if (!r.ok) say("envbake: job " + r.name + " failed: " + r.error);
+      JobResult r;
+      if (stopSignal()) {
+        r.name = jobs_[k]->name, r.not_started = true;
+        r.error = "not started: stopped by " + signalName(stopSignal());
+      } else {
+        r = bakeOne(*jobs_[k], k + 1);
+      }
+      if (r.interrupted && !r.not_started) say("envbake: job " + r.name + " " + r.error);
+      else if (!r.ok && !r.not_started) say("envbake: job " + r.name + " failed: " + r.error);
       else if (!opt_.quiet)
         for (auto& w : r.warnings) say("envbake: " + r.name + ": warning: " + w);
       results_[k] = std::move(r);
@@ -318,20 +346,27 @@ void printResults(const std::vector<JobResult>& results) {
   std::cout << std::left << std::setw(24) << "job" << std::setw(9) << "status" << std::setw(10) << "seconds"
             << std::setw(10) << "warnings" << "why / manifest or error\n";
   for (auto& r : results) {
-    const char* status = !r.ok ? "FAILED" : r.skipped ? "skipped" : "baked";
+    const char* status = statusName(r);
     std::cout << std::left << std::setw(24) << r.name << std::setw(9) << status << std::setw(10) << std::fixed
               << std::setprecision(2) << r.seconds << std::setw(10) << r.warnings.size() << r.reason << ": "
               << (r.ok ? r.output_dir + "/manifest.json" : r.error) << "\n";
   }
 }
 
+// The jobs a signal stopped: abandoned before their manifest, or never begun.
+std::vector<std::string> leftUndone(const std::vector<JobResult>& results) {
+  std::vector<std::string> names;
+  for (const JobResult& r : results)
+    if (r.interrupted || r.not_started) names.push_back(r.name);
+  return names;
+}
+
 // <output_dir>/report.json: the run and every job's outcome. A failure to write it is said, not fatal.
 void writeReport(const JobFile& file, const std::string& jobFile, const BakeOptions& opt,
-                 const std::vector<JobResult>& results, int failed) {
+                 const std::vector<JobResult>& results, int failed, int stoppedBy) {
   nlohmann::ordered_json report = nlohmann::ordered_json::array();
   for (auto& r : results) {
-    const char* status = !r.ok ? "FAILED" : r.skipped ? "skipped" : "baked";
-    report.push_back({{"name", r.name}, {"status", status}, {"reason", r.reason}, {"seconds", r.seconds},
+    report.push_back({{"name", r.name}, {"status", statusName(r)}, {"reason", r.reason}, {"seconds", r.seconds},
                       {"warnings", r.warnings}, {"error", r.ok ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.error)},
                       {"manifest", r.ok ? nlohmann::ordered_json(r.output_dir + "/manifest.json") : nlohmann::ordered_json(nullptr)}});
   }
@@ -342,6 +377,8 @@ void writeReport(const JobFile& file, const std::string& jobFile, const BakeOpti
                                      {"job_file", std::filesystem::absolute(jobFile).string()},
                                      {"shard", opt.shard.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(opt.shard)},
                                      {"failed", failed},
+                                     {"stopped_by", stoppedBy ? nlohmann::ordered_json(signalName(stoppedBy)) : nlohmann::ordered_json(nullptr)},
+                                     {"left_undone", leftUndone(results)},
                                      {"jobs", report}};
     writeTextAtomically((std::filesystem::path(file.output_dir) / "report.json").string(), doc.dump(2) + "\n");
   } catch (const std::exception& e) {
@@ -353,6 +390,7 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
   // Large buffers (maps, cubes, tables) straight from and back to the system, so a long batch of different maps
   // does not leave a fragmented heap behind.
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  installStopHandlers();
   ParsedJobFile parsed = parseJobFile(jobFile);
   if (!parsed.ok()) {
     for (auto& e : parsed.errors) std::cerr << "envbake: " << e.str() << "\n";
@@ -379,9 +417,11 @@ int cmdBake(const std::string& jobFile, const BakeOptions& opt) {
   cl->buildProgramsAhead(kernelFilesOf(jobs));
   const std::vector<JobResult> results = BatchRun(*cl, parsed.file, jobs, opt, run, std::move(first)).bakeAll();
   int failed = 0;
-  for (const JobResult& r : results) failed += !r.ok;
+  for (const JobResult& r : results) failed += !r.ok && !r.interrupted && !r.not_started;
   printResults(results);
-  writeReport(parsed.file, jobFile, opt, results, failed);
+  const int stoppedBy = stopSignal();
+  writeReport(parsed.file, jobFile, opt, results, failed, stoppedBy);
+  if (stoppedBy) return 128 + stoppedBy;  // as the shell reports a process the signal ended: 130, 143
   return failed ? kExitJobFailed : kExitOk;
 }
 

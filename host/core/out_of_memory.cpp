@@ -5,9 +5,6 @@
 
 namespace envbake {
 
-namespace {
-
-// "1.50 GiB", "640 KiB": without allocating.
 void formatBytes(char* out, size_t n, size_t bytes) {
   const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
   double v = double(bytes);
@@ -17,7 +14,11 @@ void formatBytes(char* out, size_t n, size_t bytes) {
   else std::snprintf(out, n, "%.2f %s", v, units[u]);
 }
 
-}  // namespace
+std::string byteSize(size_t bytes) {
+  char s[32];
+  formatBytes(s, sizeof s, bytes);
+  return s;
+}
 
 OutOfMemory::OutOfMemory(size_t bytes, Where where, size_t limit) noexcept : bytes_(bytes) {
   char asked[32], most[32];
@@ -44,8 +45,10 @@ const char* OutOfMemory::what() const noexcept { return message_; }
 
 }  // namespace envbake
 
-// The replaceable allocation functions, as libstdc++ defines them except for the exception thrown. The nothrow,
-// array-nothrow and sized/aligned variants of libstdc++ call these or fail with a plain std::bad_alloc.
+// The replaceable allocation functions, as libstdc++ defines them except for the exception thrown: the whole
+// unaligned family (plain, array, nothrow, sized delete), so that every one of them pairs malloc with free. Replacing
+// only some would pair this new with another library's delete: AddressSanitizer reports that as a mismatch, and a
+// runtime whose delete is not free would corrupt its heap. The aligned family stays libstdc++'s, whole.
 void* operator new(std::size_t bytes) {
   const std::size_t n = bytes ? bytes : 1;
   for (;;) {
@@ -57,3 +60,19 @@ void* operator new(std::size_t bytes) {
 }
 
 void* operator new[](std::size_t bytes) { return ::operator new(bytes); }
+
+void* operator new(std::size_t bytes, const std::nothrow_t&) noexcept {
+  try {
+    return ::operator new(bytes);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t bytes, const std::nothrow_t& tag) noexcept { return ::operator new(bytes, tag); }
+
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }

@@ -4,8 +4,13 @@
 #pragma once
 #include <cstddef>
 #include <new>
+#include <string>
 
 namespace envbake {
+
+// "1.50 GiB", "640 KiB", "12 bytes": formatBytes without allocating (for OutOfMemory), byteSize as a string.
+void formatBytes(char* out, size_t n, size_t bytes);
+std::string byteSize(size_t bytes);
 
 class OutOfMemory : public std::bad_alloc {
  public:

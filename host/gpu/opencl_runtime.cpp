@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "gpu/fault_injection.h"
 #include "gpu/kernel_sources.h"
 #include "gpu/program_cache.h"
 #include "core/sha256.h"
@@ -41,6 +42,16 @@ const char* clErrorName(cl_int code) {
 
 void rethrowCl(const cl::Error& e) {
   throw ClError(std::string(e.what()) + " failed: " + clErrorName(e.err()) + " (" + std::to_string(e.err()) + ")");
+}
+
+// clCall without the fault seam's enqueue point: the runtime's own setup (platforms, devices, context, queue).
+template <class F>
+static auto setupCall(F&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const cl::Error& e) {
+    rethrowCl(e);
+  }
 }
 
 static std::string lower(std::string s) {
@@ -90,12 +101,12 @@ static std::vector<std::pair<DeviceInfo, cl::Device>> enumerate() {
 
 std::vector<DeviceInfo> listDevices() {
   std::vector<DeviceInfo> out;
-  for (auto& [i, d] : clCall([] { return enumerate(); })) out.push_back(i);
+  for (auto& [i, d] : setupCall([] { return enumerate(); })) out.push_back(i);
   return out;
 }
 
 ClRuntime::ClRuntime(const std::string& spec) {
-  auto all = clCall([] { return enumerate(); });
+  auto all = setupCall([] { return enumerate(); });
   if (all.empty()) throw ClError("no OpenCL device found (is an ICD such as pocl-opencl-icd installed?)");
   const std::pair<DeviceInfo, cl::Device>* chosen = nullptr;
   auto firstOfType = [&](const std::string& t) -> const std::pair<DeviceInfo, cl::Device>* {
@@ -131,7 +142,7 @@ ClRuntime::ClRuntime(const std::string& spec) {
   }
   info_ = chosen->first;
   device_ = chosen->second;
-  clCall([&] {
+  setupCall([&] {
     context_ = cl::Context(device_);
     queue_ = cl::CommandQueue(context_, device_);
     return 0;
@@ -145,6 +156,7 @@ cl::Buffer ClRuntime::buffer(cl_mem_flags flags, size_t bytes, void* host_ptr) {
   // failed allocation an error here, where PoCL would otherwise allocate at first use and abort when it fails.
   if (!host_ptr && info_.type == "cpu") flags |= CL_MEM_ALLOC_HOST_PTR;
   try {
+    injectDeviceFault(FaultPoint::Buffer, "clCreateBuffer");
     return cl::Buffer(context_, flags, bytes, host_ptr);
   } catch (const cl::Error& e) {
     if (e.err() == CL_MEM_OBJECT_ALLOCATION_FAILURE || e.err() == CL_OUT_OF_RESOURCES ||
@@ -198,9 +210,10 @@ cl::Program ClRuntime::buildProgram(const std::string& file, const std::string& 
   text += "#line 1 \"kernels/" + file + "\"\n" + source;
   const char* options = "-cl-std=CL1.2";
   const std::string key = programCacheKey(text, options);
-  if (std::optional<cl::Program> cached = cachedProgram(key, options)) return *cached;
   cl::Program program;
   try {
+    injectDeviceFault(FaultPoint::Build, "clBuildProgram", file);
+    if (std::optional<cl::Program> cached = cachedProgram(key, options)) return *cached;
     program = cl::Program(context_, text);
     program.build({device_}, options);
   } catch (const cl::Error& e) {
@@ -209,7 +222,7 @@ cl::Program ClRuntime::buildProgram(const std::string& file, const std::string& 
       log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device_);
     } catch (...) {
     }
-    throw ClError("building kernels/" + file + " failed: " + clErrorName(e.err()) + "\n" + log);
+    throw ClError("building kernels/" + file + " failed: " + clErrorName(e.err()) + (log.empty() ? "" : "\n" + log));
   }
   storeProgram(key, program);
   return program;

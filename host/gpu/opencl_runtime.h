@@ -5,6 +5,8 @@
 #pragma once
 #include <CL/opencl.hpp>
 
+#include "gpu/fault_injection.h"
+
 #include <map>
 #include <mutex>
 #include <optional>
@@ -87,10 +89,11 @@ class ClRuntime {
   std::thread ahead_;
 };
 
-// Runs fn, converting cl::Error to ClError with the call name.
+// Runs fn, converting cl::Error to ClError with the call name (a stage's device work: the fault seam's enqueue point).
 template <class F>
 auto clCall(F&& fn) -> decltype(fn()) {
   try {
+    injectDeviceFault(FaultPoint::Enqueue, "clEnqueueNDRangeKernel");
     return fn();
   } catch (const cl::Error& e) {
     rethrowCl(e);

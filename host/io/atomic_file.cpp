@@ -36,6 +36,21 @@ int writeAll(int fd, std::string_view bytes) {
 
 }  // namespace
 
+void createFolder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir.string() + ": cannot create the folder: " + ec.message());
+}
+
+std::string ioErrorLine(const std::filesystem::filesystem_error& e) {
+  // what() is "filesystem error: <operation>: <reason> [<path1>] [<path2>]"
+  std::string what = e.what();
+  const std::string prefix = "filesystem error: ";
+  if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+  if (const size_t bracket = what.find(" ["); bracket != std::string::npos) what = what.substr(0, bracket);
+  return e.path1().empty() ? what : e.path1().string() + ": " + what;
+}
+
 std::string temporaryPathFor(const std::string& path) {
   const fs::path p(path);
   return (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + p.extension().string()))

@@ -83,7 +83,7 @@ struct ProductSink {
 void writeStrip(const ProductSink& out, const CubeFileId& id, const CubeMap& cube, const OutputFormat& f,
                 const json& entry) {
   const std::string rel = filePath(f, id, "cube");
-  fs::create_directories((out.dir / rel).parent_path());
+  createFolder((out.dir / rel).parent_path());
   const size_t clamped = writeExrCubeStrip((out.dir / rel).string(), cube, f.exr);
   json e = entry;
   e.update({{"path", rel}, {"layout", name(OutputLayout::Strip)}, {"width", cube.size}, {"height", 6 * cube.size},
@@ -169,7 +169,7 @@ void writeImages(const ProductSink& out, const CubeFileId& id, const CubeMap& cu
                  const json& entry) {
   const std::vector<Image> images = layoutImages(cube, f.layout);
   const LdrPreset preset = f.format == ImageFormat::Png ? productPreset(f, images) : LdrPreset{};
-  for (const Image& im : images) fs::create_directories((out.dir / filePath(f, id, im.name)).parent_path());
+  for (const Image& im : images) createFolder((out.dir / filePath(f, id, im.name)).parent_path());
   std::vector<json> entries(images.size(), entry);
   std::vector<std::vector<std::string>> warnings(images.size());
   parallelFor(images.size(), [&](size_t k) {

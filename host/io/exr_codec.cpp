@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "io/exr_header_check.h"
+#include "io/map_loader.h"
 #include "io/exr_zip_encoder.h"
 
 namespace envbake {
@@ -74,9 +76,15 @@ std::vector<std::string> readOrder(const Imf::ChannelList& list) {
   return first;
 }
 
-void useAllCores() {
+// Once per process: OpenEXR's threads, one per core, and its own refusal of data windows and tiles over envbake's
+// input limit (its header check, before it sizes any table by them).
+void configureOpenExr() {
   static std::once_flag once;
-  std::call_once(once, [] { Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency()))); });
+  std::call_once(once, [] {
+    Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
+    Imf::Header::setMaxImageSize(kMaxInputSide, kMaxInputSide);
+    Imf::Header::setMaxTileSize(kMaxInputSide, kMaxInputSide);
+  });
 }
 
 ExrEnvmap envmapOf(const Imf::Header& h) {
@@ -97,7 +105,8 @@ struct OpenedExr {
 
 // Opens the file and checks its declared size with checkSize, whose exceptions pass through as they are.
 OpenedExr open(const std::string& path, const std::function<void(int, int)>& checkSize) {
-  useAllCores();
+  configureOpenExr();
+  checkExrHeaders(path);
   OpenedExr o;
   try {
     o.file = std::make_unique<Imf::InputFile>(path.c_str());

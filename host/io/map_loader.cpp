@@ -1,6 +1,7 @@
 #include "io/map_loader.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -64,13 +65,15 @@ struct RawImage {
   std::vector<std::string> warnings;
 };
 
+std::atomic<size_t> g_texel_limit{kMaxInputTexels};
+
 // "" when an image of the declared size may be read, else why not: the documented limit.
 std::string sizeRefusal(const std::string& path, int width, int height) {
-  const size_t texels = size_t(width) * size_t(height);
-  if (width <= kMaxInputSide && height <= kMaxInputSide && texels <= kMaxInputTexels) return "";
+  const size_t texels = size_t(width) * size_t(height), limit = g_texel_limit.load();
+  if (width <= kMaxInputSide && height <= kMaxInputSide && texels <= limit) return "";
   return path + ": its header declares " + std::to_string(width) + "x" + std::to_string(height) + " (" +
          std::to_string(texels) + " texels), over envbake's input limit of " + std::to_string(kMaxInputSide) +
-         " texels a side and " + std::to_string(kMaxInputTexels) + " texels in all; nothing was read";
+         " texels a side and " + std::to_string(limit) + " texels in all; nothing was read";
 }
 
 // Refuses, before anything is allocated, an image whose header declares more than the documented limit.
@@ -291,6 +294,8 @@ CubeMap readSingleFile(const std::string& path, InputLayout asked, LoadedMap& ou
 }
 
 }  // namespace
+
+void setInputTexelLimit(size_t texels) { g_texel_limit = std::min(texels, kMaxInputTexels); }
 
 LoadedMap loadMap(const std::string& path, const LoadOptions& opt) {
   LoadedMap out;

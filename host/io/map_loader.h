@@ -51,6 +51,9 @@ struct LoadedMap {
 // bake about three times that. An image whose header declares more is refused before anything is allocated.
 constexpr int kMaxInputSide = 65536;
 constexpr size_t kMaxInputTexels = size_t(1) << 28;
+// Lowers the texel limit for this process (the fuzz targets, so that a header they grow is refused, not allocated);
+// never above kMaxInputTexels.
+void setInputTexelLimit(size_t texels);
 
 struct MapError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -1,4 +1,5 @@
 #include "products/cdf_product.h"
+#include "io/atomic_file.h"
 
 #include <mutex>
 
@@ -33,7 +34,7 @@ std::vector<CdfArray> cdfArrays(const CdfTables& t, bool alias) {
 }
 
 json writeCdfFiles(const std::filesystem::path& dir, const CdfTables& t, bool alias, std::string& header) {
-  std::filesystem::create_directories(dir / "cdf");
+  createFolder(dir / "cdf");
   header = writeCdfBinary((dir / "cdf/cdf.bin").string(), t);
   json files = json::array();
   files.push_back({{"path", "cdf/cdf.bin"}, {"product", "cdf"}, {"array", "all"}, {"format", "binary"},

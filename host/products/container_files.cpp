@@ -1,4 +1,5 @@
 #include "products/container_files.h"
+#include "io/atomic_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -86,7 +87,7 @@ size_t fileBytes(const GpuTexture& t) {
 // Writes the texture as f's container at rel and returns its manifest entry.
 json writeContainer(const ProductContext& cx, const OutputFormat& f, const std::string& rel, const Packed& p) {
   const std::filesystem::path path = cx.dir / rel;
-  std::filesystem::create_directories(path.parent_path());
+  createFolder(path.parent_path());
   if (f.format == ImageFormat::Ktx2) writeKtx2(path.string(), p.texture, f.container.supercompression);
   else writeDds(path.string(), p.texture);
   const GpuTexture& t = p.texture;

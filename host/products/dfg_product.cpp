@@ -1,4 +1,5 @@
 #include "products/dfg_product.h"
+#include "io/atomic_file.h"
 
 #include <cstring>
 #include <map>
@@ -77,7 +78,7 @@ DfgProduct bakeDfgProduct(const ProductContext& cx) {
   const DfgLut& lut = out.lut;
   requireFinite(lut.rg, "the DFG LUT");
   out.result.timings_ms.push_back({"dfg", sw.lapMs()});
-  std::filesystem::create_directories(cx.dir / "dfg");
+  createFolder(cx.dir / "dfg");
   writeDfgExr((cx.dir / "dfg/dfg.exr").string(), lut);
   writeDfgPng16((cx.dir / "dfg/dfg.png").string(), lut);
   out.result.addFiles(json::array(

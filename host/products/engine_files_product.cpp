@@ -21,7 +21,7 @@ void writeEnv(const ProductContext& cx, const OutputFormat& f, const SpecularCha
               ProductResult& out) {
   const std::string rel = expandPath(f.path.empty() ? defaultPathTemplate("specular", true) : f.path,
                                      {cx.job.name, "specular", 0, "", name(f.format)});
-  std::filesystem::create_directories((cx.dir / rel).parent_path());
+  createFolder((cx.dir / rel).parent_path());
   std::vector<const CubeMap*> levels;
   for (const SpecularLevel& lv : chain.levels) levels.push_back(&lv.cube);
   // Babylon's chain (the babylon mapping) is read at lod 0.8 log2(N0 alphaG); any other is read right only with
@@ -48,7 +48,7 @@ void writeEnv(const ProductContext& cx, const OutputFormat& f, const SpecularCha
 }
 
 void writeFilamentSh(const ProductContext& cx, const char* rel, const Sh9& e, ProductResult& out) {
-  std::filesystem::create_directories((cx.dir / rel).parent_path());
+  createFolder((cx.dir / rel).parent_path());
   writeTextAtomically((cx.dir / rel).string(), filamentShText(e));
   out.files.push_back(manifestFile({{"path", rel}, {"product", "irradiance"}, {"format", "text"}, {"engine", "filament"},
                                     {"encoding", "cmgen's sh.txt: the irradiance SH9 pre-scaled for "

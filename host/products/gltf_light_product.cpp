@@ -59,7 +59,7 @@ ProductResult bakeGltfLightProduct(const ProductContext& cx, const Sh9& irradian
     return out;
   }
   const Stopwatch sw;
-  std::filesystem::create_directories(cx.dir / "gltf_light");
+  createFolder(cx.dir / "gltf_light");
   std::vector<GltfSpecularLevel> levels;
   size_t clipped = 0;
   for (size_t k = 0; k < chain.levels.size(); ++k)

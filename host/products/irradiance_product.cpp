@@ -144,7 +144,7 @@ IrradianceProduct bakeIrradianceProduct(const ProductContext& cx, const Specular
   requireFinite(ir.cube.rgb, "the irradiance cube");
   out.result.timings_ms.push_back({"irradiance", sw.lapMs()});
   const FormChoice form = chooseForm(is.form, ir.sh_error, cx.job.specular_settings.error_target);
-  std::filesystem::create_directories(cx.dir / "irradiance");
+  createFolder(cx.dir / "irradiance");
   json files = json::array();
   json encodingChoices = json::array();
   if (form.cube) {

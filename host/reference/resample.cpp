@@ -182,7 +182,8 @@ std::vector<std::array<double, 3>> boxFilteredTexels(const EquirectImage& img, i
                                                      int extraDepth) {
   const int w = img.width, h = img.height;
   const double meanY = meanLuminance(img);
-  const auto [gridPhi, gridTheta] = startGrid(img, n);
+  const StartGrid grid = startGrid(img, n);  // named members: clang 14's lambdas cannot capture structured bindings
+  const int gridPhi = grid.phi, gridTheta = grid.theta;
   std::vector<std::array<double, 3>> out(texels.size());
   parallelFor(texels.size(), [&](size_t k) {
     const TexelId& t = texels[k];

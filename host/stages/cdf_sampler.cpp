@@ -18,9 +18,10 @@ namespace {
 
 template <class T>
 std::vector<T> readLittleEndian(const std::string& bytes, size_t offset, size_t count, const std::string& path) {
-  if (offset + count * sizeof(T) > bytes.size()) throw std::runtime_error(path + ": array runs past the end of the file");
+  if (offset > bytes.size() || count > (bytes.size() - offset) / sizeof(T))
+    throw std::runtime_error(path + ": array runs past the end of the file");
   std::vector<T> v(count);
-  std::memcpy(v.data(), bytes.data() + offset, count * sizeof(T));
+  if (count > 0) std::memcpy(v.data(), bytes.data() + offset, count * sizeof(T));  // memcpy from null is undefined
   if constexpr (std::endian::native == std::endian::big)
     for (T& x : v) {
       auto* p = reinterpret_cast<unsigned char*>(&x);
@@ -41,6 +42,25 @@ std::vector<T> readChannel(const std::string& path, int& rows, int& cols) {
   else return std::move(p.f);
 }
 
+// A header value that must be an integer in [lo, hi]; `what` names it in the error.
+size_t integerValue(const nlohmann::json& v, const std::string& what, size_t lo, size_t hi, const std::string& path) {
+  if (!v.is_number_unsigned() || v.get<uint64_t>() < lo || v.get<uint64_t>() > hi)
+    throw std::runtime_error(path + ": header field '" + what + "' is " + v.dump() + ", not an integer in [" +
+                             std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return size_t(v.get<uint64_t>());
+}
+
+size_t integerField(const nlohmann::json& j, const char* key, size_t lo, size_t hi, const std::string& path) {
+  return integerValue(j.at(key), key, lo, hi, path);
+}
+
+// True when the n + 1 values are finite and never decrease: a CDF sample() may search.
+bool isCdf(const float* c, size_t n) {
+  for (size_t k = 0; k <= n; ++k)
+    if (!std::isfinite(c[k]) || (k > 0 && c[k] < c[k - 1])) return false;
+  return true;
+}
+
 // The index k with cdf[k] <= u < cdf[k + 1] among cdf[0..n], skipping empty intervals.
 int findInterval(const float* cdf, int n, double u) {
   const float* it = std::upper_bound(cdf, cdf + n + 1, float(u));
@@ -49,11 +69,24 @@ int findInterval(const float* cdf, int n, double u) {
 
 }  // namespace
 
+// Everything sample(), sampleAlias() and pdf() rely on: shapes that agree, CDFs that never decrease, alias entries
+// inside the grid with probabilities in [0, 1].
 void EnvironmentSampler::check(const std::string& where) const {
-  if (w_ < 1 || h_ < 1 || conditional_.size() != size_t(h_) * (w_ + 1) || marginal_.size() != size_t(h_) + 1)
+  if (w_ < 1 || h_ < 1 || w_ > kMaxGridSide || h_ > kMaxGridSide ||
+      conditional_.size() != size_t(h_) * (size_t(w_) + 1) || marginal_.size() != size_t(h_) + 1)
     throw std::runtime_error(where + ": the tables' shapes do not agree");
-  if (!alias_index_.empty() && (alias_index_.size() != size_t(w_) * h_ || alias_probability_.size() != alias_index_.size()))
+  if (!isCdf(marginal_.data(), size_t(h_)))
+    throw std::runtime_error(where + ": the marginal CDF is not finite and non-decreasing");
+  for (size_t j = 0; j < size_t(h_); ++j)
+    if (!isCdf(&conditional_[j * (size_t(w_) + 1)], size_t(w_)))
+      throw std::runtime_error(where + ": row " + std::to_string(j) + "'s conditional CDF is not finite and non-decreasing");
+  if (alias_index_.empty()) return;
+  if (alias_index_.size() != size_t(w_) * h_ || alias_probability_.size() != alias_index_.size())
     throw std::runtime_error(where + ": the alias table's shape does not match the grid");
+  for (size_t k = 0; k < alias_index_.size(); ++k)
+    if (alias_index_[k] >= alias_index_.size() || !(alias_probability_[k] >= 0.0f && alias_probability_[k] <= 1.0f))
+      throw std::runtime_error(where + ": alias entry " + std::to_string(k) + " points outside the grid or has a "
+                               "probability outside [0, 1]");
 }
 
 EnvironmentSampler EnvironmentSampler::fromBinary(const std::string& path) {
@@ -63,13 +96,19 @@ EnvironmentSampler EnvironmentSampler::fromBinary(const std::string& path) {
   const uint32_t len = readLittleEndian<uint32_t>(bytes, 8, 1, path)[0];
   if (12 + size_t(len) > bytes.size()) throw std::runtime_error(path + ": header runs past the end of the file");
   const auto header = nlohmann::json::parse(bytes.substr(12, len));
+  if (!header.is_object() || !header.at("arrays").is_array())
+    throw std::runtime_error(path + ": the header is not an object with an 'arrays' list");
   EnvironmentSampler s;
-  s.w_ = header.at("width");
-  s.h_ = header.at("height");
+  s.w_ = int(integerField(header, "width", 1, kMaxGridSide, path));
+  s.h_ = int(integerField(header, "height", 1, kMaxGridSide, path));
   for (const auto& a : header.at("arrays")) {
     const std::string name = a.at("name");
-    const size_t count = size_t(a.at("shape")[0].get<int>()) * a.at("shape")[1].get<int>();
-    const size_t off = a.at("offset");
+    const nlohmann::json& shape = a.at("shape");
+    if (!shape.is_array() || shape.size() != 2) throw std::runtime_error(path + ": array '" + name + "' has no 2-D shape");
+    const size_t side = EnvironmentSampler::kMaxGridSide + 1;
+    const size_t count = integerValue(shape[0], name + ".shape[0]", 0, side, path) *
+                         integerValue(shape[1], name + ".shape[1]", 0, side, path);
+    const size_t off = integerField(a, "offset", 0, bytes.size(), path);
     if (name == "conditional") s.conditional_ = readLittleEndian<float>(bytes, off, count, path);
     else if (name == "marginal") s.marginal_ = readLittleEndian<float>(bytes, off, count, path);
     else if (name == "alias_probability") s.alias_probability_ = readLittleEndian<float>(bytes, off, count, path);

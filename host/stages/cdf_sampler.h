@@ -22,6 +22,9 @@ namespace envbake {
 
 class EnvironmentSampler {
  public:
+  static constexpr int kMaxGridSide = 65536;  // the largest grid a file may declare (an input's largest side)
+  // Both readers check everything sampling relies on (shapes, CDFs that never decrease, alias entries inside the grid)
+  // and throw std::runtime_error naming the file and what is wrong.
   static EnvironmentSampler fromBinary(const std::string& path);
   // The conditional and marginal EXRs, and optionally the two alias-table EXRs ("" to skip).
   static EnvironmentSampler fromExr(const std::string& conditional, const std::string& marginal,
