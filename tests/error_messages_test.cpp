@@ -149,20 +149,4 @@ TEST(ErrorMessages, OutOfMemorySaysHowMuch) {
   }
 }
 
-// A whole bake under an address-space limit: the job is refused with the figures before it starts (or, where the
-// estimate fits and an allocation does not, fails with the size it asked for), and no crash.
-TEST(ErrorMessages, JobThatRunsOutOfMemorySaysSo) {
-#ifdef ENVBAKE_SANITIZED
-  GTEST_SKIP() << "AddressSanitizer needs more address space than any ulimit -v this test could set";
-#endif
-  const fs::path d = test::scratchFolder("errors_oom");
-  std::ofstream(d / "job.yaml") << "output_dir: out\njobs:\n  - name: big\n    input: {procedural: sky, width: 16384}\n"
-                                   "    cube_size: 4096\n";
-  const test::CommandResult r = test::runShell("ulimit -v 1500000; exec " + std::string(ENVBAKE_EXE) +
-                                               " bake -q --preview off " + (d / "job.yaml").string());
-  EXPECT_EQ(r.code, 1) << "(-1: killed by a signal) " << r.output;
-  EXPECT_TRUE(contains(r.output, "not enough host memory") || contains(r.output, "out of memory") ||
-              contains(r.output, "out of device memory"))
-      << r.output;
-  EXPECT_TRUE(contains(r.output, "GiB")) << r.output;
-}
+// A whole bake that would not fit: tests/resource_limits_test.cpp (refused before work, with the figures).

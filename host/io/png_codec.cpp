@@ -1,7 +1,10 @@
 #include "io/png_codec.h"
 
+#include "io/map_loader.h"
+
 #include <png.h>
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -58,6 +61,21 @@ bool decodeRows(png_structp png, png_infop info, png_bytepp rows) {
   return true;
 }
 
+// The chunks' declared lengths against the bytes there are (PNG spec, section 5.3: length, type, data, CRC), before
+// libpng, which allocates a chunk's declared length before it reads it: "" when every chunk up to IEND fits.
+std::string chunkOverrun(const unsigned char* data, size_t size) {
+  for (size_t p = 8; p + 12 <= size;) {
+    const uint32_t length = uint32_t(data[p]) << 24 | uint32_t(data[p + 1]) << 16 | uint32_t(data[p + 2]) << 8 | data[p + 3];
+    const std::string type(reinterpret_cast<const char*>(data + p + 4), 4);
+    if (length > size - p - 12)
+      return "chunk '" + type + "' declares " + std::to_string(length) + " bytes, and " +
+             std::to_string(size - p - 12) + " are left";
+    if (type == "IEND") break;
+    p += 12 + size_t(length);
+  }
+  return "";
+}
+
 std::vector<png_bytep> rowPointers(unsigned char* base, int height, size_t stride) {
   std::vector<png_bytep> rows(static_cast<size_t>(height), nullptr);
   for (int y = 0; y < height; ++y) rows[size_t(y)] = base + size_t(y) * stride;
@@ -71,6 +89,8 @@ bool isPng(const unsigned char* data, size_t size) { return size >= 8 && png_sig
 PngImage decodePng(const std::string& path, const unsigned char* data, size_t size,
                    const std::function<void(int, int)>& checkSize) {
   if (!isPng(data, size)) throw std::runtime_error(path + ": cannot decode: not a PNG file");
+  if (const std::string overrun = chunkOverrun(data, size); !overrun.empty())
+    throw std::runtime_error(path + ": cannot decode: " + overrun);
   PngState s;
   s.in = data, s.size = size, s.at = 8;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &s, onError, onWarning);
@@ -81,6 +101,11 @@ PngImage decodePng(const std::string& path, const unsigned char* data, size_t si
   }
   png_set_read_fn(png, nullptr, onRead);
   png_set_sig_bytes(png, 8);
+  // libpng's own bounds, which its defaults leave open: what an ancillary chunk inflates to at most the file's size
+  // or 16 MiB, at most 1000 such chunks, and no side over envbake's input limit.
+  png_set_chunk_malloc_max(png, std::max<png_alloc_size_t>(size, png_alloc_size_t(16) << 20));
+  png_set_chunk_cache_max(png, 1000);
+  png_set_user_limits(png, kMaxInputSide, kMaxInputSide);
   PngImage img;
   bool ok = readHeader(png, info, img);
   if (ok && checkSize) {
