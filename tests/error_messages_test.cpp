@@ -116,9 +116,7 @@ TEST(ErrorMessages, FullDiskSaysNoSpaceLeftAndLeavesNoManifest) {
                                    "    cube_size: 32\n    formats: [{format: exr}, {format: png, preset: karis}, "
                                    "{format: hdr}]\n";
   const test::CommandResult r = test::runEnvbake("bake -q " + (d / "job.yaml").string());
-  size_t leftovers = 0;
-  for (const auto& e : fs::recursive_directory_iterator(disk))
-    leftovers += e.path().filename().string().find(".tmp") != std::string::npos;
+  const size_t leftovers = test::temporaryFiles(disk);
   ::umount(disk.c_str());
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_TRUE(contains(r.output, "No space left on device")) << r.output;

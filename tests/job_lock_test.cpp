@@ -55,8 +55,7 @@ TEST(JobLock, BakesSideBySideLeaveEveryJobCompleteAndConsistent) {
     const test::CommandResult v = test::runEnvbake("verify -q " + (d / "out" / name).string());
     EXPECT_EQ(v.code, 0) << name << ": " << v.output;
   }
-  for (const auto& e : fs::recursive_directory_iterator(d / "out"))
-    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  EXPECT_EQ(test::temporaryFiles(d / "out"), 0u);
   // A third bake finds both up to date: neither run left the other's job half-described.
   const test::CommandResult third = test::runEnvbake("bake -q --preview off " + job.string());
   EXPECT_EQ(third.code, 0) << third.output;

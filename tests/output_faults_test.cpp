@@ -30,11 +30,6 @@ fs::path twoJobs(const fs::path& d) {
   return d / "job.yaml";
 }
 
-size_t temporaryFiles(const fs::path& d) {
-  size_t n = 0;
-  for (const auto& e : fs::recursive_directory_iterator(d)) n += e.path().filename().string().find(".tmp") != std::string::npos;
-  return n;
-}
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
@@ -44,7 +39,7 @@ void expectAFailsAndBGoesOn(const test::CommandResult& r, const fs::path& d, con
   EXPECT_TRUE(contains(r.output, "job a failed: " + (d / "out" / "a").string())) << r.output;
   EXPECT_TRUE(contains(r.output, reason)) << r.output;
   EXPECT_FALSE(fs::exists(d / "out" / "a" / "manifest.json"));
-  EXPECT_EQ(temporaryFiles(d / "out"), 0u);
+  EXPECT_EQ(test::temporaryFiles(d / "out"), 0u);
   const test::CommandResult v = test::runEnvbake("verify -q " + (d / "out" / "b").string());
   EXPECT_EQ(v.code, 0) << v.output;
 }
@@ -63,7 +58,7 @@ TEST(OutputFaults, FullJobFolderFailsThatJobAndTheOthersGoOn) {
   const fs::path job = twoJobs(d);
   if (!mountTmpfs(d / "out" / "a", 0, "size=24k")) GTEST_SKIP() << "cannot mount a tmpfs: " << std::strerror(errno);
   const test::CommandResult r = test::runEnvbake("bake -q --preview off " + job.string());
-  const size_t left = temporaryFiles(d / "out" / "a");
+  const size_t left = test::temporaryFiles(d / "out" / "a");
   const bool manifest = fs::exists(d / "out" / "a" / "manifest.json");
   ::umount((d / "out" / "a").c_str());
   expectAFailsAndBGoesOn(r, d, "No space left on device");
@@ -117,6 +112,6 @@ TEST(OutputFaults, OutputOnAnotherFileSystemThanTheTemporaryFolderBakes) {
     const test::CommandResult v = test::runEnvbake("verify -q " + (out / name).string());
     EXPECT_EQ(v.code, 0) << v.output;
   }
-  EXPECT_EQ(temporaryFiles(out), 0u);
+  EXPECT_EQ(test::temporaryFiles(out), 0u);
   fs::remove_all(out);
 }

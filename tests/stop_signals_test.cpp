@@ -27,11 +27,6 @@ fs::path fourJobs(const fs::path& d) {
   return d / "job.yaml";
 }
 
-size_t temporaryFiles(const fs::path& d) {
-  size_t n = 0;
-  for (const auto& e : fs::recursive_directory_iterator(d)) n += e.path().filename().string().find(".tmp") != std::string::npos;
-  return n;
-}
 
 void stopsCleanly(int sig, int expectedExit, const char* name) {
   const fs::path d = test::scratchFolder(std::string("stop_") + name);
@@ -54,7 +49,7 @@ void stopsCleanly(int sig, int expectedExit, const char* name) {
     else EXPECT_TRUE(undone.count(jobName) && !manifest) << jobName << ": " << status;
   }
   EXPECT_EQ(report["jobs"][0]["status"], "baked");
-  EXPECT_EQ(temporaryFiles(d), 0u);
+  EXPECT_EQ(test::temporaryFiles(d), 0u);
 
   // The next bake skips what was baked and bakes what was left.
   const test::CommandResult again = test::runEnvbake("bake -q --preview off " + job.string());

@@ -87,6 +87,13 @@ int waitExit(const Spawned& p) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+size_t temporaryFiles(const std::filesystem::path& d) {
+  size_t n = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(d))
+    n += e.path().filename().string().find(".tmp") != std::string::npos;
+  return n;
+}
+
 std::string readText(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

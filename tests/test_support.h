@@ -41,6 +41,9 @@ CommandResult runShell(const std::string& command);
 // Runs the envbake executable with `args` (a shell fragment) and collects its output.
 CommandResult runEnvbake(const std::string& args);
 
+// How many files under d have an atomic write's temporary name (host/io/atomic_file.h): ".<name>.tmp<pid>...".
+size_t temporaryFiles(const std::filesystem::path& d);
+
 // An envbake process started in the background, its stdout and stderr going to `log` (for the signal and lock
 // tests, which act on it while it runs).
 struct Spawned {
