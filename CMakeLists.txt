@@ -51,9 +51,9 @@ file(GLOB ENVBAKE_KERNELS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
 set(EMBEDDED_KERNELS_CPP ${CMAKE_BINARY_DIR}/generated/kernel_sources_embedded.cpp)
 add_custom_command(
   OUTPUT ${EMBEDDED_KERNELS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_KERNELS_CPP} -DKERNEL_DIR=${CMAKE_SOURCE_DIR}/kernels
-          -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
-  DEPENDS ${ENVBAKE_KERNELS} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_KERNELS_CPP} -DDIR=${CMAKE_SOURCE_DIR}/kernels -DPATTERN=*.cl
+          -DHEADER=gpu/kernel_sources.h -DFUNCTION=embeddedKernelSources -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${ENVBAKE_KERNELS} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding OpenCL kernels")
 
 # The git commit, refreshed at every build (envbake --version prints it).
@@ -98,8 +98,23 @@ file(GLOB ENVBAKE_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/tools
 add_library(envbake_tools STATIC ${ENVBAKE_TOOLS_SOURCES})
 target_link_libraries(envbake_tools PUBLIC envbake_core)
 
+# The viewer (envbake view, host/view): an HTTP server on 127.0.0.1 (Debian's cpp-httplib) and its page
+# (host/view/web/*, embedded like the kernels), drawn with the system's three.js (libjs-three) found at run time.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+file(GLOB ENVBAKE_WEB_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/view/web/*)
+set(EMBEDDED_WEB_CPP ${CMAKE_BINARY_DIR}/generated/web_assets_embedded.cpp)
+add_custom_command(
+  OUTPUT ${EMBEDDED_WEB_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_WEB_CPP} -DDIR=${CMAKE_SOURCE_DIR}/host/view/web -DPATTERN=*
+          -DHEADER=view/web_assets.h -DFUNCTION=embeddedWebAssets -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${ENVBAKE_WEB_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the viewer's page")
+file(GLOB ENVBAKE_VIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/view/*.cpp)
+add_library(envbake_view STATIC ${ENVBAKE_VIEW_SOURCES} ${EMBEDDED_WEB_CPP})
+target_link_libraries(envbake_view PUBLIC envbake_core PkgConfig::HTTPLIB)
+
 add_executable(envbake host/cli/main.cpp)
-target_link_libraries(envbake PRIVATE envbake_tools CLI11::CLI11)
+target_link_libraries(envbake PRIVATE envbake_tools envbake_view CLI11::CLI11)
 add_dependencies(envbake envbake_oiio)
 
 include(cmake/install.cmake)

@@ -35,6 +35,7 @@
 #include "core/map_stats.h"
 #include "gpu/opencl_runtime.h"
 #include "tools/verify.h"
+#include "view/view_server.h"
 
 using namespace envbake;
 
@@ -452,6 +453,23 @@ int cmdInfo(const std::string& path) {
   }
 }
 
+// envbake view: serves until SIGINT or SIGTERM, then exits 0 (stopping is how a viewer ends).
+int cmdView(const std::vector<std::string>& dirs, int port) {
+  try {
+    installStopHandlers();
+    ViewOptions opt;
+    for (const std::string& d : dirs) opt.jobs.emplace_back(d);
+    opt.port = port;
+    std::cerr << "envbake view: serving " << dirs.size() << " job folder" << (dirs.size() == 1 ? "" : "s")
+              << " on 127.0.0.1 until interrupted (Ctrl-C)\n";
+    serveViewer(opt, std::cout, [] { return stopSignal() != 0; });
+    return kExitOk;
+  } catch (const std::exception& e) {
+    std::cerr << "envbake view: " << e.what() << "\n";
+    return kExitJobFailed;
+  }
+}
+
 int cmdDevices() {
   try {
     auto devs = listDevices();
@@ -550,6 +568,13 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("devices", "List OpenCL platforms and devices");
 
+  std::vector<std::string> viewDirs;
+  int viewPort = 0;
+  auto* view = app.add_subcommand("view", "Serve an interactive viewer of finished bakes on 127.0.0.1 (open the URL it "
+                                          "prints first in a browser with WebGL2); runs until interrupted");
+  view->add_option("JOBDIR", viewDirs, "a job's output folder, e.g. out/demo; repeatable")->required();
+  view->add_option("--port", viewPort, "the port (default: a free one)")->check(CLI::Range(0, 65535));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -563,5 +588,6 @@ int main(int argc, char** argv) {
     return cmdChart(jobFile, opt.device, chartArgs.samples, chartArgs.methods, chartArgs.out, chartArgs.texels,
                     chartArgs.cmgen);
   if (*info) return cmdInfo(mapPath);
+  if (*view) return cmdView(viewDirs, viewPort);
   return cmdDevices();
 }

@@ -1,4 +1,4 @@
-// The OpenCL C sources of kernels/, embedded at build time (cmake/embed_kernels.cmake), keyed by file name.
+// The OpenCL C sources of kernels/, embedded at build time (cmake/embed_files.cmake), keyed by file name.
 #pragma once
 #include <map>
 #include <string>
