@@ -18,6 +18,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include <unistd.h>
+
 #include "browser/asymmetric_environment.h"
 #include "browser/broken_bakes.h"
 #include "browser/headless_chromium.h"
@@ -249,7 +251,7 @@ Shared& shared() {
     Shared r;
     r.skip = browserMissing();
     if (!r.skip.empty()) return r;
-    r.dir = scratchFolder("browser");
+    r.dir = scratchFolder("browser_" + std::to_string(getpid()));  // ctest runs each test in its own process
     try {
       bakeJobs(r);
       runProbePage(r);
@@ -405,11 +407,12 @@ TEST(RealRenderer, SphereRowsMatchThePreviewsCpuShading) {
 // ---- envbake view on the demo bake ------------------------------------------------------------------------------
 
 // The page draws the sky and the spheres of configs/demo.yaml's bake (state "drawn", no error), and its screenshot
-// is written beside the test's files as viewer.png (docs/images/viewer.png is one; docs/real_renderer.md).
+// is written beside the test's files as viewer.png, the path printed (docs/images/viewer.png is one such;
+// docs/real_renderer.md).
 TEST(RealRenderer, ViewerDrawsTheDemoBake) {
   const std::string missing = browserMissing();
   if (!missing.empty()) GTEST_SKIP() << missing;
-  const fs::path dir = scratchFolder("browser_demo");
+  const fs::path dir = scratchFolder("browser_demo_" + std::to_string(getpid()));
   const CommandResult bake = runEnvbake("bake -q --out " + dir.string() + " " + ENVBAKE_SOURCE_DIR + "/configs/demo.yaml");
   ASSERT_EQ(bake.code, 0) << bake.output;
   const auto viewer = startViewer({dir / "demo"}, dir / "view.log");

@@ -84,6 +84,7 @@
   }
 
   try {
+    await envbakeScripts;
     const renderer = EnvbakeShading.createRenderer(document.getElementById("probe"));
     renderer.setPixelRatio(1);
     const spec = await EnvbakeAssets.fetchJson("cases.json");

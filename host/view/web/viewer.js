@@ -138,5 +138,5 @@
     document.body.dataset.state = "drawn";
   }
 
-  if (document.getElementById("view")) start().catch(fail);
+  envbakeScripts.then(start).catch(fail);
 })();

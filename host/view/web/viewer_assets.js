@@ -79,14 +79,15 @@ const EnvbakeAssets = (function () {
       vertexShader: "void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }",
       fragmentShader: "uniform samplerCube cube; void main() { gl_FragColor = textureCube(cube, vec3(1.0, 0.0, 0.0)); }",
     });
-    const scene = new THREE.Scene();
-    scene.add(new THREE.Mesh(new THREE.PlaneBufferGeometry(2, 2), material));
+    const quad = new THREE.PlaneBufferGeometry(2, 2), scene = new THREE.Scene();
+    scene.add(new THREE.Mesh(quad, material));
     const target = new THREE.WebGLRenderTarget(1, 1);
     renderer.setRenderTarget(target);
     renderer.render(scene, new THREE.Camera());
     renderer.setRenderTarget(null);
     target.dispose();
     material.dispose();
+    quad.dispose();
   }
 
   function limitMipLevels(renderer, texture, lastLevel) {

@@ -110,11 +110,21 @@ const EnvbakeShading = (function () {
 
   const QUAD_VERTEX = "varying vec2 ndc; void main() { ndc = position.xy; gl_Position = vec4(position.xy, 0.0, 1.0); }";
 
-  function material(fragment, uniforms) {
-    return new THREE.ShaderMaterial({
-      uniforms: uniforms, vertexShader: QUAD_VERTEX, fragmentShader: COMMON + fragment,
-      depthTest: false, depthWrite: false,
-    });
+  // One full-screen pass per shader, made once: a draw only sets its uniforms.
+  const passes = new Map();
+  function pass(fragment, uniforms) {
+    if (!passes.has(fragment)) {
+      const mat = new THREE.ShaderMaterial({
+        uniforms: uniforms, vertexShader: QUAD_VERTEX, fragmentShader: COMMON + fragment,
+        depthTest: false, depthWrite: false,
+      });
+      const scene = new THREE.Scene();
+      scene.add(new THREE.Mesh(new THREE.PlaneBufferGeometry(2, 2), mat));
+      passes.set(fragment, { mat: mat, scene: scene, camera: new THREE.Camera() });
+    }
+    const p = passes.get(fragment);
+    for (const name in uniforms) p.mat.uniforms[name].value = uniforms[name].value;
+    return p;
   }
 
   function padded(values, n) {
@@ -176,15 +186,9 @@ const EnvbakeShading = (function () {
     return tiles;
   }
 
-  function fullScreenQuad(mat) {
-    const s = new THREE.Scene();
-    s.add(new THREE.Mesh(new THREE.PlaneBufferGeometry(2, 2), mat));
-    return s;
-  }
-
   // Draws the spheres into the current target (height `targetHeight` pixels), each clipped to its tile.
   function drawSpheres(renderer, scene, tiles, targetHeight) {
-    const mat = material(SPHERE, sphereUniforms(scene)), quad = fullScreenQuad(mat), cam = new THREE.Camera();
+    const p = pass(SPHERE, sphereUniforms(scene)), mat = p.mat;
     mat.uniforms.targetHeight.value = targetHeight;
     renderer.setScissorTest(true);
     const dpr = renderer.getPixelRatio();
@@ -194,10 +198,9 @@ const EnvbakeShading = (function () {
       mat.uniforms.albedo.value = t.albedo;
       mat.uniforms.tile.value.set(t.x, t.y, t.size, t.size);
       renderer.setScissor(t.x / dpr, (targetHeight - t.y - t.size) / dpr, t.size / dpr, t.size / dpr);
-      renderer.render(quad, cam);
+      renderer.render(p.scene, p.camera);
     }
     renderer.setScissorTest(false);
-    mat.dispose();
   }
 
   function drawSky(renderer, scene, view) {
@@ -206,9 +209,8 @@ const EnvbakeShading = (function () {
       aspect: { value: view.aspect },
       skyLevel: { value: view.level },
     });
-    const mat = material(SKY, u);
-    renderer.render(fullScreenQuad(mat), new THREE.Camera());
-    mat.dispose();
+    const p = pass(SKY, u);
+    renderer.render(p.scene, p.camera);
   }
 
   // preview.png's two sphere rows rendered offscreen ({width} x 2 (96 + 8) pixels, background 40/255 grey) and read
