@@ -2,8 +2,8 @@
 // page code through three.js r111, as an engine loads them (docs/real_renderer.md).
 //
 // One bake (tests/browser: the asymmetric environment, six 64^2 EXR faces, at cube size 32) in float EXR, RGBM PNG
-// (Karis: range 6, gamma 2.2) and float EXR with Filament's roughness mapping; broken copies of it; one envbake view
-// serving them all; one Chromium run of probe.html. Then:
+// (Karis: range 6, gamma 2.2), and the Filament (KTX2) and Unity (DDS) presets with their roughness mappings; broken
+// copies of it; one envbake view serving them all; one Chromium run of probe.html. Then:
 //   - each probe (face centres, corners, edge taps across a seam, interior points, the sun; every level) read by
 //     textureLod on the GPU against the CPU's seamless bilinear read of the same file, decoded alike;
 //   - every broken copy (faces swapped, a face flipped, a level off by one, a wrong decode) fails that comparison;
@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <optional>
 
 #include <unistd.h>
@@ -54,8 +55,8 @@ jobs:
      formats: [{format: png, preset: karis}]}
   - {name: spheres, input: {path: 'env_{face}.exr', layout: faces}, cube_size: 32,
      formats: [{format: exr, pixel: float, layout: faces}]}
-  - {name: filament, input: {path: 'env_{face}.exr', layout: faces}, cube_size: 32,
-     specular: {roughness_mapping: filament, levels: 6}, formats: [{format: exr, pixel: float, layout: faces}]}
+  - {name: filament, input: {path: 'env_{face}.exr', layout: faces}, cube_size: 32, formats: [{engine: filament}]}
+  - {name: unity, input: {path: 'env_{face}.exr', layout: faces}, cube_size: 32, formats: [{engine: unity}]}
 )";
 
 struct Probe {
@@ -168,13 +169,15 @@ int stopViewer(const Viewer& v) {
 
 struct Shared {
   fs::path dir;
-  std::vector<Probe> probes, filamentProbes;
+  std::vector<Probe> probes;
+  std::map<std::string, std::vector<Probe>> enginePresetProbes;  // by job: at each level's stated roughness
   json result;      // what probe.html wrote
   std::string dom;  // Chromium's dump, for messages
   std::string skip, failure;
 };
 
-std::vector<Probe> filamentProbesFor(const fs::path& job, Vec3 sun) {
+// The probes at each level's stated roughness (the page turns it into the engine's lod).
+std::vector<Probe> presetProbesFor(const fs::path& job, Vec3 sun) {
   std::ifstream in(job / "manifest.json");
   const json levels = json::parse(in)["products"]["specular"]["levels"];
   std::vector<Probe> out;
@@ -200,7 +203,7 @@ void bakeJobs(Shared& s) {
 }
 
 // The folders envbake view serves, in this order: /jobs/0 is the float job, which also holds probe.html.
-const std::vector<std::string> kServed = {"float",   "rgbm",      "filament",     "swapped",     "flipped",
+const std::vector<std::string> kServed = {"float",     "rgbm",         "filament",     "unity",  "swapped", "flipped",
                                           "level_off", "wrong_decode", "swapped_rgbm", "spheres"};
 int served(const std::string& name) { return int(std::find(kServed.begin(), kServed.end(), name) - kServed.begin()); }
 
@@ -214,10 +217,12 @@ json casesJson(const Shared& s) {
   };
   for (const char* name : {"float", "swapped", "flipped", "level_off"}) add(name, "exr", s.probes);
   for (const char* name : {"rgbm", "wrong_decode", "swapped_rgbm"}) add(name, "png", s.probes);
-  add("filament", "exr", s.filamentProbes, "filament");
-  cases.push_back(cases.back());
-  cases.back()["name"] = "filament_read_linearly";
-  cases.back()["lod_rule"] = "envbake";
+  add("filament", "ktx2", s.enginePresetProbes.at("filament"), "filament");
+  add("unity", "dds", s.enginePresetProbes.at("unity"), "unity");
+  json linear = cases[cases.size() - 2];
+  linear["name"] = "filament_read_linearly";
+  linear["lod_rule"] = "envbake";
+  cases.push_back(linear);
   int width = 0;
   std::ifstream in(s.dir / "out" / "spheres" / "manifest.json");
   const json manifest = json::parse(in);
@@ -231,7 +236,7 @@ void runProbePage(Shared& s) {
   const StoredChain good = readStoredChain(out / "float", "exr");
   const Vec3 sun = sunDirection(good);
   s.probes = probesFor(int(good.levels.size()), sun);
-  s.filamentProbes = filamentProbesFor(out / "filament", sun);
+  for (const char* preset : {"filament", "unity"}) s.enginePresetProbes[preset] = presetProbesFor(out / preset, sun);
   for (const char* f : {"probe.html", "probe.js"})
     fs::copy_file(fs::path(ENVBAKE_SOURCE_DIR) / "tests" / "browser" / f, out / "float" / f);
   std::ofstream(out / "float" / "cases.json") << casesJson(s).dump();
@@ -325,12 +330,15 @@ TEST(RealRenderer, RgbmLevelsDecodeOnTheGpuAsOnTheCpu) {
   EXPECT_LE(rgbmAgainstFloat(s, &bound).worst, bound);
 }
 
-// Filament's lod rule on the GPU reads, at each level's stated roughness, that level; envbake's linear rule on the
-// same files does not (the rules differ everywhere between the first and the last level).
-TEST(RealRenderer, FilamentsLodFormulaReadsEachLevelAtItsRoughness) {
+// An engine preset's container read by that engine's lod rule on the GPU: at each level's stated roughness, it reads
+// that level. Filament's KTX2 (RGBA16F, lod = (K - 1) r (2 - r)) and Unity's DDS (RGBA16F, lod = 6 r (1.7 - 0.7 r));
+// Filament's file read by envbake's linear rule does not (the rules differ between the first and the last level).
+TEST(RealRenderer, EnginePresetsReadEachLevelAtItsRoughnessByTheEnginesLodRule) {
   ENVBAKE_BROWSER_READY(s);
-  EXPECT_LE(measure("filament", "filament", "exr", s.filamentProbes).worst, kFloatTolerance);
-  EXPECT_GT(measure("filament_read_linearly", "filament", "exr", s.filamentProbes).worst, 10 * kFloatTolerance);
+  EXPECT_LE(measure("filament", "filament", "ktx2", s.enginePresetProbes.at("filament")).worst, kFloatTolerance);
+  EXPECT_LE(measure("unity", "unity", "dds", s.enginePresetProbes.at("unity")).worst, kFloatTolerance);
+  EXPECT_GT(measure("filament_read_linearly", "filament", "ktx2", s.enginePresetProbes.at("filament")).worst,
+            10 * kFloatTolerance);
 }
 
 // Each broken copy against the good bake's files: the comparison must fail, by far.

@@ -3,13 +3,20 @@
 // reads textureLod(cube, d, lod) at each probe into an RGBA32F target: the GPU's seamless bilinear filter, its mip
 // selection and the viewer's decode. A probe is (x, y, z, w): w is the lod, or for a case with an engine's lod rule
 // the perceptual roughness, which this page turns into that engine's lod by the engine's own formula:
+//   envbake, gltf: lod = r (K - 1)   (glTF-Sample-Viewer ibl.glsl: lod = roughness * float(u_MipCount - 1))
 //   filament: lod = (K - 1) r (2 - r)   (Filament shaders/src/light_indirect.fs, perceptualRoughnessToLod)
+//   unity: lod = 6 r (1.7 - 0.7 r)   (Unity ImageBasedLighting.hlsl PerceptualRoughnessToMipmapLevel,
+//          UNITY_SPECCUBE_LOD_STEPS 6)
 // Then it renders preview.png's sphere rows with the viewer's shading and returns their bytes.
 "use strict";
 
 (async function () {
   const out = document.getElementById("result");
-  const ENGINE_LOD = { filament: (r, K) => (K - 1) * r * (2 - r) };
+  const ENGINE_LOD = {
+    envbake: (r, K) => r * (K - 1),
+    filament: (r, K) => (K - 1) * r * (2 - r),
+    unity: (r) => 6 * r * (1.7 - 0.7 * r),
+  };
 
   function probeMaterial(cube, probes) {
     const frag = `
@@ -62,6 +69,7 @@
   async function runCase(renderer, c) {
     const j = await job(c.job);
     const cube = await EnvbakeAssets.loadCube(renderer, j.base, encodingOf(j, c.format));
+    if (c.lod_rule && !ENGINE_LOD[c.lod_rule]) throw new Error("no lod rule " + c.lod_rule);
     const rule = c.lod_rule ? ENGINE_LOD[c.lod_rule] : null;
     const probes = c.probes.map((p) => (rule ? [p[0], p[1], p[2], rule(p[3], cube.levels)] : p));
     return { name: c.name, levels: cube.levels, values: readProbes(renderer, cube, probes) };

@@ -6,7 +6,10 @@
 #include <stdexcept>
 
 #include "core/cube_sampling.h"
+#include "io/dds_reader.h"
+#include "io/gpu_texture_decode.h"
 #include "io/image_reader.h"
+#include "io/ktx2_reader.h"
 
 namespace envbake::test {
 
@@ -35,11 +38,25 @@ void putFace(StoredLevel& lv, int face, const ImagePixels& px, bool png) {
     }
 }
 
+// A KTX2 or DDS cube: every level decoded to linear RGB (host/io/gpu_texture_decode.h).
+StoredChain readContainer(const fs::path& file, const std::string& format) {
+  const GpuTexture t = format == "ktx2" ? readKtx2(file.string()).texture : readDds(file.string()).texture;
+  StoredChain c;
+  c.format = format;
+  c.encoding = "linear";
+  for (CubeMap& level : decodeCubeLevels(t)) c.levels.push_back({std::move(level), {}});
+  return c;
+}
+
 }  // namespace
 
 StoredChain readStoredChain(const fs::path& jobDir, const std::string& format) {
   std::ifstream in(jobDir / "manifest.json");
   const nlohmann::json m = nlohmann::json::parse(in);
+  if (format == "ktx2" || format == "dds")
+    for (const auto& f : m["files"])
+      if (f.value("product", "") == "specular" && f.value("format", "") == format)
+        return readContainer(jobDir / f["path"].get<std::string>(), format);
   StoredChain c;
   c.format = format;
   for (const auto& f : m["files"]) {

@@ -19,13 +19,14 @@ struct StoredLevel {
 };
 
 struct StoredChain {
-  std::string format;   // "exr" or "png"
+  std::string format;    // "exr", "png", "ktx2" or "dds"
   std::string encoding;  // "linear", "rgbm", "rgbd"
   double range = 1, gamma = 1;
   std::vector<StoredLevel> levels;
 };
 
-// The job's specular faces of one format ("exr" or "png"), as its manifest lists them.
+// The job's specular faces of one format ("exr" or "png"), as its manifest lists them; or its KTX2 or DDS cube
+// ("ktx2", "dds"), every level decoded to linear RGB.
 StoredChain readStoredChain(const std::filesystem::path& jobDir, const std::string& format);
 
 // The decoded value at direction d of level k.

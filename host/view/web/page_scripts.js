@@ -5,6 +5,7 @@
 
 const envbakeScripts = (async function () {
   const sources = ["/lib/pako_inflate.min.js", "/lib/three.min.js", "/web/exr_zip_shim.js", "/lib/EXRLoader.js",
+                   "/web/viewer_containers.js",
                    "/web/viewer_assets.js", "/web/viewer_shading.js"];
   for (const src of sources)
     await new Promise((resolve, reject) => {

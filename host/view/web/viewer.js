@@ -35,13 +35,15 @@
     if (ir.sh9 && ir.sh9.error) h += `<p>SH9 vs the irradiance cube: ${pct(ir.sh9.error.rel_rmse)} relRMSE, worst texel ${pct(ir.sh9.error.max_rel_error)}</p>`;
     const bytes = state.encodings.map((e) => `${e.key}: ${e.bytes} bytes`).join("<br>");
     if (bytes) h += `<p>${bytes}</p>`;
-    const hidden = (m.files || []).filter((f) => f.product === "specular" && (f.format === "ktx2" || f.format === "dds" || f.frame));
-    if (hidden.length) h += `<p class="hint">${hidden.length} specular files in engine containers or frames are not drawn here (three.js r111 loads no float KTX2/DDS cube).</p>`;
+    const shown = new Set(state.encodings.flatMap((e) => (e.container ? [e.container.path] : e.levels.flat())));
+    const hidden = (m.files || []).filter((f) => f.product === "specular" && !shown.has(f.path) && f.format !== "text");
+    if (hidden.length) h += `<p class="hint">not drawn here: ${hidden.map((f) => f.path).slice(0, 4).join(", ")}${hidden.length > 4 ? " ..." : ""} (another engine's frame, a supercompressed or block-compressed container, or a layout other than faces)</p>`;
     for (const w of m.warnings || []) h += `<p class="warn">${w}</p>`;
     return h;
   }
 
   function encodingBytes(m, enc) {
+    if (enc.container) return enc.container.bytes || 0;
     const paths = new Set(enc.levels.flat());
     return (m.files || []).filter((f) => paths.has(f.path)).reduce((s, f) => s + (f.bytes || 0), 0);
   }

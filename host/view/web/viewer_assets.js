@@ -7,6 +7,8 @@
 //   decoded in the shader by the manifest's formula (viewer_shading.js).
 // - Every level is a mip of one cube texture, and TEXTURE_MAX_LEVEL is set to the last one baked: WebGL2 needs
 //   that for a chain that stops above 1 x 1 (three.js r111 does not set it).
+// - KTX2 and DDS cubes with half or float texels (the Filament, glTF and Unity presets) are read by
+//   viewer_containers.js into the same kind of cube texture, level by level and face by face as stored.
 // - The DFG LUT is dfg/dfg.exr, row 0 (roughness 0) at t = 0.
 "use strict";
 
@@ -69,7 +71,29 @@ const EnvbakeAssets = (function () {
       while (g.levels.length <= level) g.levels.push(new Array(6));
       g.levels[level][FACE_ORDER.indexOf(f.face)] = f.path;
     }
-    return [...groups.values()].filter((g) => g.levels.every((l) => l.every((p) => p)));
+    const faces = [...groups.values()].filter((g) => g.levels.every((l) => l.every((p) => p)));
+    return faces.concat(containerEncodings(manifest, product));
+  }
+
+  // KTX2 and DDS cube files in envbake's frame with half or float texels and no supercompression
+  // (viewer_containers.js reads those): {key, decode, levels, container}.
+  function containerEncodings(manifest, product) {
+    return manifest.files
+      .filter((f) => f.product === product && (f.format === "ktx2" || f.format === "dds") && f.faces === 6 && !f.frame &&
+                     (f.pixel === "half" || f.pixel === "float") && (f.supercompression || "none") === "none")
+      .map((f) => ({ key: f.format + " " + f.pixel + (f.engine ? " (" + f.engine + ")" : ""), decode: decodeOf(f),
+                     levels: [[f.path]], container: f }));
+  }
+
+  async function containerLevels(base, entry) {
+    const parsed = EnvbakeContainers.parseCube(await fetchBuffer(base + entry.path), entry.format);
+    const type = parsed.pixel === "half" ? THREE.HalfFloatType : THREE.FloatType;
+    return parsed.levels.map((faces) => faces.map((img) => {
+      const t = new THREE.DataTexture(img.data, img.width, img.height, THREE.RGBAFormat, type);
+      t.flipY = false;
+      t.generateMipmaps = false;
+      return t;
+    }));
   }
 
   // three.js uploads a cube texture when a draw first uses it; this draw does it now.
@@ -97,11 +121,11 @@ const EnvbakeAssets = (function () {
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAX_LEVEL, lastLevel);
   }
 
-  function cubeFromLevels(faceLevels, isData) {
+  function cubeFromLevels(faceLevels, type) {
     const texture = new THREE.CubeTexture(faceLevels[0]);
     texture.mipmaps = faceLevels.slice(1).map((faces) => ({ image: faces }));
     texture.format = THREE.RGBAFormat;
-    texture.type = isData ? THREE.FloatType : THREE.UnsignedByteType;
+    texture.type = type;
     texture.encoding = THREE.LinearEncoding;
     texture.minFilter = THREE.LinearMipmapLinearFilter;
     texture.magFilter = THREE.LinearFilter;
@@ -114,13 +138,15 @@ const EnvbakeAssets = (function () {
 
   // One stored encoding of a cube product as a texture: {texture, levels, size, decode}.
   async function loadCube(renderer, base, encoding) {
-    const isExr = encoding.decode.kind === 0;
-    const faceLevels = await Promise.all(encoding.levels.map((paths) =>
-      Promise.all(paths.map((p) => (isExr ? exrImage(base + p).then(exrDataTexture) : pngImage(base + p))))));
-    const texture = cubeFromLevels(faceLevels, isExr);
-    limitMipLevels(renderer, texture, encoding.levels.length - 1);
-    const first = isExr ? faceLevels[0][0].image : faceLevels[0][0];
-    return { texture: texture, levels: encoding.levels.length, size: first.width, decode: encoding.decode };
+    const isData = encoding.decode.kind === 0;
+    const faceLevels = encoding.container ? await containerLevels(base, encoding.container) :
+      await Promise.all(encoding.levels.map((paths) =>
+        Promise.all(paths.map((p) => (isData ? exrImage(base + p).then(exrDataTexture) : pngImage(base + p))))));
+    const type = !isData ? THREE.UnsignedByteType : faceLevels[0][0].type;
+    const texture = cubeFromLevels(faceLevels, type);
+    limitMipLevels(renderer, texture, faceLevels.length - 1);
+    const first = isData ? faceLevels[0][0].image : faceLevels[0][0];
+    return { texture: texture, levels: faceLevels.length, size: first.width, decode: encoding.decode };
   }
 
   // The DFG LUT (dfg/dfg.exr) as a 2D texture, or null when the job bakes none.
