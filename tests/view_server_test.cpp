@@ -19,13 +19,15 @@ struct RunningViewer {
   int port = 0;
 };
 
-// A tiny finished-looking job folder (the server checks only for manifest.json), a secret beside it, and a link
-// inside it that points at the secret.
+// A tiny finished-looking job folder (the server checks only for manifest.json) with a lock and a temporary file, a
+// secret beside it, and a link inside it that points at the secret.
 fs::path jobFolder() {
   const fs::path d = scratchFolder("view_server");
   fs::create_directories(d / "job" / "specular");
   std::ofstream(d / "job" / "manifest.json") << "{\"files\": []}";
   std::ofstream(d / "job" / "specular" / "m0_px.exr") << "pixels";
+  std::ofstream(d / "job" / ".envbake.lock");
+  std::ofstream(d / "job" / "specular" / ".m0_px.exr.tmp1") << "half written";
   std::ofstream(d / "secret.txt") << "outside";
   fs::create_symlink(d / "secret.txt", d / "job" / "link.txt");
   return d;
@@ -59,7 +61,7 @@ TEST(ViewServer, ServesThePageTheLibrariesAndTheJobsFilesOnly) {
   for (const char* refused : {"/jobs/0/../secret.txt", "/jobs/0/%2e%2e/secret.txt", "/jobs/0/specular/../../secret.txt",
                               "/jobs/0//etc/passwd", "/jobs/0/./manifest.json", "/jobs/0/link.txt", "/jobs/0/specular",
                               "/jobs/0/specular/", "/jobs/0/", "/jobs/1/manifest.json", "/jobs/0/%5c..%5csecret.txt",
-                              "/lib/../../../etc/passwd", "/web/missing.js", "/etc/passwd"})
+                              "/lib/../../../etc/passwd", "/web/missing.js", "/etc/passwd", "/jobs/0/.envbake.lock"})
     EXPECT_EQ(status(c, refused), 404) << refused;
   const auto post = c.Post("/jobs/0/manifest.json", "x", "text/plain");
   ASSERT_TRUE(post);
@@ -98,7 +100,7 @@ TEST(ViewServer, ServedPathRule) {
   EXPECT_TRUE(servedFile(d / "job", "manifest.json").has_value());
   EXPECT_TRUE(servedFile(d / "job", "specular/m0_px.exr").has_value());
   for (const char* bad : {"", "/manifest.json", "../secret.txt", "specular/../manifest.json", "a//b", "specular",
-                          "link.txt", "missing.json", "specular\\m0_px.exr"})
+                          "link.txt", "missing.json", "specular\\m0_px.exr", ".envbake.lock", "specular/.m0_px.exr.tmp1"})
     EXPECT_FALSE(servedFile(d / "job", bad).has_value()) << bad;
 }
 

@@ -8,7 +8,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Plain components only: no "", ".", "..", no absolute path, no NUL or backslash.
+// Plain components only: none empty or starting with '.', no absolute path, no NUL or backslash.
 bool plainRelative(const std::string& relative) {
   if (relative.empty() || relative.front() == '/') return false;
   if (relative.find('\0') != std::string::npos || relative.find('\\') != std::string::npos) return false;
@@ -16,7 +16,7 @@ bool plainRelative(const std::string& relative) {
   while (start <= relative.size()) {
     const size_t end = std::min(relative.find('/', start), relative.size());
     const std::string part = relative.substr(start, end - start);
-    if (part.empty() || part == "." || part == "..") return false;
+    if (part.empty() || part.front() == '.') return false;  // also ".", "..", the lock and temporary files
     start = end + 1;
   }
   return true;
