@@ -168,7 +168,14 @@ int stopViewer(const Viewer& v) {
 // ---- the one bake, the one server and the one Chromium run the tests share -----------------------------------
 
 struct Shared {
-  fs::path dir;
+  fs::path dir;  // this test process's own folder, removed when the process ends
+  Shared() = default;
+  Shared(const Shared&) = delete;
+  Shared& operator=(const Shared&) = delete;
+  ~Shared() {
+    std::error_code ec;
+    if (!dir.empty()) fs::remove_all(dir, ec);
+  }
   std::vector<Probe> probes;
   std::map<std::string, std::vector<Probe>> enginePresetProbes;  // by job: at each level's stated roughness
   json result;      // what probe.html wrote
@@ -251,20 +258,22 @@ void runProbePage(Shared& s) {
   if (s.result.contains("error")) throw std::runtime_error("probe.html: " + s.result["error"].get<std::string>());
 }
 
+void prepare(Shared& s) {
+  s.skip = browserMissing();
+  if (!s.skip.empty()) return;
+  s.dir = scratchFolder("browser_" + std::to_string(getpid()));  // ctest runs each test in its own process
+  try {
+    bakeJobs(s);
+    runProbePage(s);
+  } catch (const std::exception& e) {
+    s.failure = e.what();
+  }
+}
+
 Shared& shared() {
-  static Shared s = [] {
-    Shared r;
-    r.skip = browserMissing();
-    if (!r.skip.empty()) return r;
-    r.dir = scratchFolder("browser_" + std::to_string(getpid()));  // ctest runs each test in its own process
-    try {
-      bakeJobs(r);
-      runProbePage(r);
-    } catch (const std::exception& e) {
-      r.failure = e.what();
-    }
-    return r;
-  }();
+  static Shared s;
+  static const bool prepared = (prepare(s), true);
+  (void)prepared;
   return s;
 }
 
@@ -420,7 +429,7 @@ TEST(RealRenderer, SphereRowsMatchThePreviewsCpuShading) {
 TEST(RealRenderer, ViewerDrawsTheDemoBake) {
   const std::string missing = browserMissing();
   if (!missing.empty()) GTEST_SKIP() << missing;
-  const fs::path dir = scratchFolder("browser_demo_" + std::to_string(getpid()));
+  const fs::path dir = scratchFolder("browser_demo");
   const CommandResult bake = runEnvbake("bake -q --out " + dir.string() + " " + ENVBAKE_SOURCE_DIR + "/configs/demo.yaml");
   ASSERT_EQ(bake.code, 0) << bake.output;
   const auto viewer = startViewer({dir / "demo"}, dir / "view.log");
