@@ -3,14 +3,13 @@
 #include <httplib.h>
 
 #include <chrono>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "io/file_reading.h"
 #include "view/served_path.h"
 #include "view/web_assets.h"
 #include "view/web_libraries.h"
@@ -31,17 +30,9 @@ const char* contentType(const fs::path& p) {
   return it == types.end() ? "application/octet-stream" : it->second;
 }
 
-std::string readWhole(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (!in) throw std::runtime_error(p.string() + ": cannot be read");
-  return s.str();
-}
-
 void sendFile(httplib::Response& res, const fs::path& file) {
   try {
-    res.set_content(readWhole(file), contentType(file));
+    res.set_content(readFileBytes(file.string()), contentType(file));
     res.set_header("Cache-Control", "no-store");
   } catch (const std::exception&) {
     res.status = 404;
