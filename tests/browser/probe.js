@@ -25,12 +25,10 @@
         vec4 p = texelFetch(probes, ivec2(int(gl_FragCoord.x), 0), 0);
         gl_FragColor = vec4(specularAt(p.xyz, p.w), 1.0);
       }`;
+    const uniforms = EnvbakeShading.specularUniforms({ specular: cube, exposure: 1, toneMap: false });
+    uniforms.probes = { value: probes };
     return new THREE.ShaderMaterial({
-      uniforms: {
-        specular: { value: cube.texture }, specularDecode: { value: cube.decode.kind },
-        specularRange: { value: cube.decode.range }, specularGamma: { value: cube.decode.gamma },
-        exposure: { value: 1 }, toneMap: { value: 0 }, probes: { value: probes },
-      },
+      uniforms: uniforms,
       vertexShader: "void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }",
       fragmentShader: EnvbakeShading.COMMON + frag,
     });
@@ -76,15 +74,9 @@
   }
 
   async function spheres(renderer, s) {
-    const j = await job(s.job), m = j.manifest;
-    const specular = await EnvbakeAssets.loadCube(renderer, j.base, encodingOf(j, "exr"));
-    const irEnc = EnvbakeAssets.cubeEncodings(m, "irradiance").find((x) => x.key.startsWith("exr"));
-    const scene = {
-      specular: specular, irradiance: irEnc ? await EnvbakeAssets.loadCube(renderer, j.base, irEnc) : null,
-      dfg: await EnvbakeAssets.loadDfg(j.base, m), sh9: EnvbakeAssets.sh9Irradiance(m),
-      levelRoughness: EnvbakeAssets.levelRoughness(m, specular.levels),
-      exposure: m.files.find((f) => f.product === "preview").exposure, toneMap: true, diffuse: "cube",
-    };
+    const j = await job(s.job);
+    const scene = await EnvbakeAssets.loadScene(renderer, j.base, j.manifest, encodingOf(j, "exr"));
+    Object.assign(scene, { exposure: scene.baseExposure, toneMap: true, diffuse: "cube" });
     const img = EnvbakeShading.renderPreviewSpheres(renderer, scene, s.width);
     let bin = "";
     for (let i = 0; i < img.rgba.length; ++i) bin += String.fromCharCode(img.rgba[i]);

@@ -63,16 +63,9 @@
 
   async function loadEncoding(i) {
     status("loading " + state.encodings[i].key);
-    const m = state.manifest, enc = state.encodings[i];
-    const specular = await EnvbakeAssets.loadCube(renderer, state.base, enc);
-    const irEnc = EnvbakeAssets.cubeEncodings(m, "irradiance");
-    const irradiance = irEnc.length ? await EnvbakeAssets.loadCube(renderer, state.base, irEnc[0]) : null;
-    const preview = (m.files || []).find((f) => f.product === "preview") || {};
-    state.scene = {
-      specular: specular, irradiance: irradiance, dfg: await EnvbakeAssets.loadDfg(state.base, m),
-      sh9: EnvbakeAssets.sh9Irradiance(m), levelRoughness: EnvbakeAssets.levelRoughness(m, specular.levels),
-      baseExposure: preview.exposure || 1,
-    };
+    const enc = state.encodings[i];
+    state.scene = await EnvbakeAssets.loadScene(renderer, state.base, state.manifest, enc);
+    const specular = state.scene.specular;
     $("level").max = specular.levels - 1;
     status(`${enc.key}: ${specular.levels} levels, face ${specular.size}`);
     draw();

@@ -179,5 +179,21 @@ const EnvbakeAssets = (function () {
     return r;
   }
 
-  return { fetchJson, cubeEncodings, loadCube, loadDfg, sh9Irradiance, levelRoughness, FACE_ORDER };
+  // Everything the shading needs for one stored specular encoding (viewer_shading.js's scene): the chain, the
+  // irradiance cube (in the same format where the job stores one, else its first), the DFG LUT, SH9, each level's
+  // roughness and preview.png's exposure.
+  async function loadScene(renderer, base, manifest, encoding) {
+    const specular = await loadCube(renderer, base, encoding);
+    const format = (e) => e.key.split(" ")[0];
+    const irEncodings = cubeEncodings(manifest, "irradiance");
+    const irEnc = irEncodings.find((e) => format(e) === format(encoding)) || irEncodings[0];
+    const preview = (manifest.files || []).find((f) => f.product === "preview") || {};
+    return {
+      specular: specular, irradiance: irEnc ? await loadCube(renderer, base, irEnc) : null,
+      dfg: await loadDfg(base, manifest), sh9: sh9Irradiance(manifest),
+      levelRoughness: levelRoughness(manifest, specular.levels), baseExposure: preview.exposure || 1,
+    };
+  }
+
+  return { fetchJson, cubeEncodings, loadCube, loadScene, FACE_ORDER };
 })();

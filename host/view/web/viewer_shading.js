@@ -245,5 +245,5 @@ const EnvbakeShading = (function () {
     return renderer;
   }
 
-  return { createRenderer, drawSky, drawSpheres, sphereTiles, renderPreviewSpheres, MAX_LEVELS, COMMON };
+  return { createRenderer, drawSky, drawSpheres, sphereTiles, renderPreviewSpheres, specularUniforms, COMMON };
 })();
